@@ -1,0 +1,1 @@
+//! The `contact` crate (see docs/architecture.md).

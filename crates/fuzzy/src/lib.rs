@@ -1,0 +1,1 @@
+//! The `fuzzy` crate (see docs/architecture.md).

@@ -1,0 +1,1 @@
+//! The `lie` crate (see docs/architecture.md).

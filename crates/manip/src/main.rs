@@ -1,0 +1,36 @@
+//! `manip`: the command-line program of the toolkit (DESIGN.md, "The command line").
+//!
+//! Every subcommand accepts `--json` and then prints exactly one JSON document on stdout.
+//! Errors go to stderr; the exit code is 2 for bad input and 1 for an internal failure.
+
+mod cmd;
+mod error;
+
+use clap::{Parser, Subcommand};
+use error::CliError;
+
+/// Dexterous manipulation with touch: Lie-bracket steering, screw kinematics, rolling contact,
+/// fuzzy control and a simulated four-arm test bed.
+#[derive(Debug, Parser)]
+#[command(name = "manip", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the default suite and write the report (the README's main command).
+    Run(cmd::run::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result: Result<(), CliError> = match cli.command {
+        Command::Run(args) => cmd::run::run(&args),
+    };
+    if let Err(e) = result {
+        eprintln!("manip: {e}");
+        std::process::exit(e.exit_code());
+    }
+}

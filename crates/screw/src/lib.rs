@@ -1,0 +1,1 @@
+//! The `screw` crate (see docs/architecture.md).

@@ -1,0 +1,1 @@
+//! The `steer` crate (see docs/architecture.md).

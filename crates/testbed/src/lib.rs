@@ -1,0 +1,1 @@
+//! The `testbed` crate (see docs/architecture.md).

@@ -1,0 +1,1 @@
+//! (vector fields; filled by the fields work)

@@ -1,0 +1,1 @@
+//! (free Lie algebra; filled by the algebra work)

@@ -5,6 +5,8 @@
 
 mod cmd;
 mod error;
+mod figure;
+mod report;
 
 use clap::{Parser, Subcommand};
 use error::CliError;

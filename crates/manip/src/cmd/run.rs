@@ -1,24 +1,68 @@
-//! `manip run`: the main job. It grows with the crates (issue 8 makes it the full report).
+//! `manip run`: the main job. Runs the default suite on built-in defaults and writes the report
+//! (`results.json`, one SVG per figure, `index.html`) to `--out` (issue 8).
 
 use crate::error::CliError;
+use crate::report::{Report, Section};
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
 /// Arguments of `manip run`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Directory the report is written to.
+    /// Directory the report is written to (replaced only once the new report is complete).
     #[arg(long, default_value = "report")]
     pub out: PathBuf,
-    /// Run a reduced suite.
+    /// Run a reduced suite (under a minute).
     #[arg(long)]
     pub quick: bool,
-    /// Print the results as one JSON document on stdout.
+    /// Print results.json on stdout as well.
     #[arg(long)]
     pub json: bool,
 }
 
+/// Options every suite step sees.
+#[derive(Debug, Clone, Copy)]
+pub struct SuiteOptions {
+    /// Reduced sizes (`--quick`).
+    pub quick: bool,
+}
+
+/// One step of the suite: a name for the progress bar and the function that makes its section.
+type Step = (&'static str, fn(&SuiteOptions) -> Result<Section, CliError>);
+
+/// The default suite, in report order.
+fn suite() -> Vec<Step> {
+    vec![]
+}
+
 /// Run the default suite.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let _ = args;
-    Err(CliError::internal("the default suite is not built yet"))
+    let opts = SuiteOptions { quick: args.quick };
+    let steps = suite();
+    // indicatif draws only when stderr is a terminal.
+    let bar = ProgressBar::new(steps.len() as u64);
+    if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}") {
+        bar.set_style(style);
+    }
+    let mut report = Report::default();
+    for (name, step) in steps {
+        bar.set_message(name);
+        report.sections.push(step(&opts)?);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    report.write(&args.out)?;
+    if args.json {
+        crate::cmd::print_json(&report.results_json())?;
+    } else {
+        let figures: usize = report.sections.iter().map(|s| s.figures.len()).sum();
+        println!(
+            "wrote {} ({} sections, {} figures); open {}",
+            args.out.display(),
+            report.sections.len(),
+            figures,
+            args.out.join("index.html").display()
+        );
+    }
+    Ok(())
 }

@@ -15,6 +15,58 @@ pub enum LieError {
         /// What was expected.
         expected: String,
     },
+    /// A bracket label could not be parsed.
+    #[error("cannot parse bracket {text:?}: {reason} (expected labels like [g1,[g1,g2]])")]
+    Parse {
+        /// The text given.
+        text: String,
+        /// What was wrong.
+        reason: String,
+    },
+    /// Two algebra objects of different shapes were combined.
+    #[error("shape mismatch: {what} (expected {expected})")]
+    ShapeMismatch {
+        /// What came.
+        what: String,
+        /// What was expected.
+        expected: String,
+    },
+    /// A vector argument had the wrong length.
+    #[error("{what}: got length {got}, expected {expected}")]
+    LengthMismatch {
+        /// Which argument.
+        what: String,
+        /// Its length.
+        got: usize,
+        /// The length expected.
+        expected: usize,
+    },
+    /// A tensor that should be a Lie polynomial is not one.
+    #[error("not a Lie element: {what} (residual {residual:e} after projecting onto the basis)")]
+    NotLieElement {
+        /// What was wrong.
+        what: String,
+        /// The size of the part outside the Lie algebra.
+        residual: f64,
+    },
+    /// The logarithm of a tensor whose constant term is not positive was asked for.
+    #[error("logarithm undefined: constant term {constant} (expected a positive constant term)")]
+    LogUndefined {
+        /// The constant term found.
+        constant: f64,
+    },
+    /// A non-finite number (NaN or infinity) was given or produced.
+    #[error("non-finite value in {what}")]
+    NonFinite {
+        /// Where.
+        what: String,
+    },
+    /// An internal consistency check failed (a bug, please report).
+    #[error("internal error in the free Lie algebra: {what}")]
+    Internal {
+        /// What failed.
+        what: String,
+    },
 
     // --- vector fields (expr, field, system, distribution) ---
     /// A system description could not be parsed or is inconsistent.

@@ -690,7 +690,7 @@ impl HallProjector {
             }
             worst = worst.max(s.abs());
         }
-        if !(worst <= 1e-8 * scale) {
+        if worst.is_nan() || worst > 1e-8 * scale {
             return Err(LieError::NotLieElement {
                 what: format!("degree-{l} part is not in the span of the Hall polynomials"),
                 residual: worst,

@@ -5,7 +5,9 @@
 pub mod error;
 
 // The free Lie algebra (algebraic half).
+pub mod coords;
 pub mod hall;
+pub mod nilpotent;
 pub mod tensor;
 
 // Vector fields (geometric half).

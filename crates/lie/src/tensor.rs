@@ -659,6 +659,17 @@ impl HallProjector {
     /// basis elements of length `l`); error if that part is not a Lie polynomial.
     pub fn coords_of_degree(&self, t: &Tensor, l: usize, out: &mut [f64]) -> Result<(), LieError> {
         self.alg.check(t)?;
+        self.coords_of_homogeneous(t.degree_part(l), l, out)
+    }
+
+    /// As [`coords_of_degree`](Self::coords_of_degree), for a homogeneous polynomial `x` given
+    /// as dense coefficients over the `m^l` words of length `l`.
+    pub fn coords_of_homogeneous(
+        &self,
+        x: &[f64],
+        l: usize,
+        out: &mut [f64],
+    ) -> Result<(), LieError> {
         let b = self
             .blocks
             .get(l.wrapping_sub(1))
@@ -674,7 +685,13 @@ impl HallProjector {
                 expected: d,
             });
         }
-        let x = t.degree_part(l);
+        if x.len() != self.alg.block(l).len() {
+            return Err(LieError::LengthMismatch {
+                what: format!("homogeneous polynomial of degree {l}"),
+                got: x.len(),
+                expected: self.alg.block(l).len(),
+            });
+        }
         let scale = 1.0 + x.iter().fold(0.0f64, |a, &v| a.max(v.abs()));
         if let Some(lu) = &b.lu {
             let rhs: Vec<f64> = b.pivots.iter().map(|&p| x[p]).collect();

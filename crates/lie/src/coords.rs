@@ -27,7 +27,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 use crate::error::LieError;
-use crate::hall::HallBasis;
+use crate::hall::{BasisKind, HallBasis};
 use crate::nilpotent::StructureConstants;
 use crate::tensor::{HallProjector, Tensor, TensorAlgebra};
 
@@ -170,6 +170,26 @@ impl fmt::Display for Poly {
     }
 }
 
+/// `(−h_i / n) ad_{B_i} x` for `x` with polynomial coefficients; `None` if it vanishes.
+fn ad_step(sc: &StructureConstants, i: usize, x: &[Poly], n: f64) -> Option<Vec<Poly>> {
+    let mut next: Vec<Poly> = vec![Poly::zero(); x.len()];
+    let mut any = false;
+    for (a, pa) in x.iter().enumerate() {
+        if pa.is_zero() {
+            continue;
+        }
+        for &(b, c) in sc.bracket_of(i, a) {
+            next[b].add_scaled(&pa.mul_var(i as u16, -(c as f64) / n), 1.0);
+            any = true;
+        }
+    }
+    if any && next.iter().any(|p| !p.is_zero()) {
+        Some(next)
+    } else {
+        None
+    }
+}
+
 /// One term `coeff · Π h[vars] ` of `Q[row][col]` in the compiled evaluation table.
 #[derive(Debug, Clone, Copy)]
 struct QTerm {
@@ -202,12 +222,15 @@ pub struct PHallCoords {
 }
 
 impl PHallCoords {
-    /// Builds the structure constants, projector, `M(h)` and `Q(h)` for `basis`
-    /// (step = `basis.max_len()`).
+    /// Builds the structure constants (exact Hall rewriting for a P. Hall basis, projection
+    /// otherwise), projector, `M(h)` and `Q(h)` for `basis` (step = `basis.max_len()`).
     pub fn new(basis: &HallBasis) -> Result<PHallCoords, LieError> {
         let k = basis.max_len();
         let proj = HallProjector::new(basis, k)?;
-        let sc = StructureConstants::from_projector(basis, &proj)?;
+        let sc = match basis.kind() {
+            BasisKind::PHall => StructureConstants::by_rewriting(basis)?,
+            _ => StructureConstants::from_projector(basis, &proj)?,
+        };
         Self::with_constants(basis, proj, sc)
     }
 
@@ -238,28 +261,22 @@ impl PHallCoords {
             let mut x: Vec<Poly> = vec![Poly::zero(); s];
             x[j] = Poly::constant(1.0);
             for i in (0..j).rev() {
-                let mut term = x.clone();
-                let mut n = 1.0;
+                // x ← e^{−h_i ad B_i} x = Σ_n (−h_i)^n / n! ad_{B_i}^n x (finite: nilpotent).
+                let mut term = match ad_step(&sc, i, &x, 1.0) {
+                    Some(t) => t,
+                    None => continue,
+                };
+                let mut n = 2.0;
                 loop {
-                    // term ← (−h_i / n) ad_{B_i} term
-                    let mut next: Vec<Poly> = vec![Poly::zero(); s];
-                    let mut any = false;
-                    for (a, pa) in term.iter().enumerate() {
-                        if pa.is_zero() {
-                            continue;
-                        }
-                        for &(b, c) in sc.bracket_of(i, a) {
-                            next[b].add_scaled(&pa.mul_var(i as u16, -(c as f64) / n), 1.0);
-                            any = true;
+                    for (xa, ta) in x.iter_mut().zip(&term) {
+                        if !ta.is_zero() {
+                            xa.add_scaled(ta, 1.0);
                         }
                     }
-                    if !any || next.iter().all(Poly::is_zero) {
-                        break;
+                    match ad_step(&sc, i, &term, n) {
+                        Some(t) => term = t,
+                        None => break,
                     }
-                    for (xa, na) in x.iter_mut().zip(&next) {
-                        xa.add_scaled(na, 1.0);
-                    }
-                    term = next;
                     n += 1.0;
                 }
             }

@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 //! P. Hall coordinates: evaluating Q(h) (matrix and matrix-free ḣ = Q(h) v) in an ODE
 //! right-hand side, building Q symbolically, and the forward-from-backward change.
 //! Compared with: a dense s×s matrix-vector product of the same size (the floor for q_apply).

@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 //! Building the P. Hall and Lyndon bases (m = 2, k = 8 and m = 3, k = 6). Compared with: the
 //! Lyndon construction (Duval's algorithm) on the same sizes.
 use criterion::{criterion_group, criterion_main, Criterion};

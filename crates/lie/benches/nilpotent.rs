@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 //! Structure constants of the free nilpotent Lie algebra (m = 2, k = 8 and m = 3, k = 6):
 //! projection of tensor brackets onto the basis, compared with exact Hall rewriting.
 use criterion::{criterion_group, criterion_main, Criterion};

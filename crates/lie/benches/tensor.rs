@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 //! Truncated tensor algebra: product, exp, log and a 3-factor BCH (m = 2, k = 8; m = 3, k = 6).
 //! Compared with: one product (exp and log cost about k products each).
 use criterion::{criterion_group, criterion_main, Criterion};

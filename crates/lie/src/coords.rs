@@ -205,6 +205,24 @@ struct QTerm {
 ///
 /// Model/data split: build once (`new`), then `q_matrix` / `q_apply` evaluate without
 /// allocating (suitable for an ODE right-hand side).
+///
+/// ```
+/// use lie::coords::PHallCoords;
+/// use lie::hall::HallBasis;
+/// # fn main() -> Result<(), lie::LieError> {
+/// // m = 2 inputs, brackets up to length 3: g1, g2, [g1,g2], [g1,[g1,g2]], [g2,[g1,g2]].
+/// let pc = PHallCoords::new(&HallBasis::new(2, 3)?)?;
+/// assert_eq!(pc.q_row_string(3), "ḣ4 = 0.5*h1^2*v2 + h1*v3 + v4");
+/// let h = [0.5, 0.2, 0.0, 0.0, 0.0];
+/// let mut hdot = [0.0; 5];
+/// pc.q_apply(&h, &[0.0, 1.0, 0.0, 0.0, 0.0], &mut hdot)?; // v = e2
+/// assert!((hdot[2] - 0.5).abs() < 1e-15); // ḣ3 = h1 v2
+/// // Forward coordinates (Eq 3.8) of the same group element: h̃3 = h3 − h1 h2.
+/// let fwd = pc.forward_from_backward(&h)?;
+/// assert!((fwd[2] + 0.1).abs() < 1e-12);
+/// # Ok(())
+/// # }
+/// ```
 #[derive(Debug, Clone)]
 pub struct PHallCoords {
     basis: HallBasis,
@@ -450,6 +468,29 @@ impl PHallCoords {
                 p *= h[v as usize];
             }
             out[t.row as usize * s + t.col as usize] += p;
+        }
+        Ok(())
+    }
+
+    /// As [`q_matrix`](Self::q_matrix) but column-major (the storage order of nalgebra's
+    /// `DMatrix`, so `pc.q_matrix_col_major(h, m.as_mut_slice())` fills an `s × s` `DMatrix`).
+    pub fn q_matrix_col_major(&self, h: &[f64], out: &mut [f64]) -> Result<(), LieError> {
+        let s = self.len();
+        self.check("h", h.len())?;
+        if out.len() != s * s {
+            return Err(LieError::LengthMismatch {
+                what: "Q(h) output (column-major s×s)".to_string(),
+                got: out.len(),
+                expected: s * s,
+            });
+        }
+        out.iter_mut().for_each(|x| *x = 0.0);
+        for t in &self.terms {
+            let mut p = t.coeff;
+            for &v in &self.vars[t.vstart as usize..t.vend as usize] {
+                p *= h[v as usize];
+            }
+            out[t.col as usize * s + t.row as usize] += p;
         }
         Ok(())
     }

@@ -63,9 +63,14 @@ fn q_m2_matches_print_numerically_at_higher_step() {
             }
             let mut q = vec![0.0; s * s];
             c.q_matrix(&h, &mut q).unwrap();
+            let mut qc = vec![0.0; s * s];
+            c.q_matrix_col_major(&h, &mut qc).unwrap();
             for r in 0..s {
                 let x: f64 = (0..s).map(|j| q[r * s + j] * v[j]).sum();
                 assert!((x - hd[r]).abs() < 1e-12);
+                for j in 0..s {
+                    assert_eq!(q[r * s + j], qc[j * s + r]);
+                }
             }
         }
     }

@@ -10,6 +10,15 @@
 //! Products are in the (truncated) tensor algebra, i.e. in the formal series of [LS91]; `S`
 //! solves the extended system Eq 3.7, `Ṡ = S (B_1 v_1 + … + B_s v_s)`, `S(0) = 1`.
 //!
+//! **Time order.** With `Ṡ = S V`, `S(t + dt) = S(t) e^{V dt}`: a product of exponentials is
+//! read left to right in *time*. Flowing `g1` for `a`, then `g2` for `b` is `e^{a b1} e^{b b2}`
+//! (and `f(x(t)) = (e^{a g1} e^{b g2} f)(x0)` for the Lie derivatives). So the forward
+//! coordinates (Eq 3.8) are the times to flow along `B_1` first, then `B_2`, …, `B_s` last;
+//! the backward ones flow along `B_s` first. The group commutator
+//! `e^{ε b1} e^{ε b2} e^{−ε b1} e^{−ε b2} = exp(ε² [b1, b2] + O(ε³))` matches SPEC's "flowing g1,
+//! g2, −g1, −g2 moves ε²[g1, g2]" with Eq 3.3's `[f, g] = (∂g/∂x) f − (∂f/∂x) g`, since
+//! `L_f L_g − L_g L_f = L_{[f,g]}` for that bracket.
+//!
 //! **Q(h).** Differentiating Eq 3.6 and multiplying by `S^{-1}` on the left gives
 //! `Σ_j ḣ_j e^{−h_1 ad B_1} ··· e^{−h_{j−1} ad B_{j−1}} B_j = Σ_i v_i B_i`, i.e. `M(h) ḣ = v`
 //! where column `j` of `M` holds the coordinates of `e^{−h_1 ad B_1}···e^{−h_{j−1} ad B_{j−1}} B_j`.
@@ -453,7 +462,7 @@ impl PHallCoords {
     /// Writes `Q(h)` (Eq 3.7, `ḣ = Q(h) v`) row-major into `out` (`s × s`), without allocating.
     pub fn q_matrix(&self, h: &[f64], out: &mut [f64]) -> Result<(), LieError> {
         let s = self.len();
-        self.check("h", h.len())?;
+        self.check_finite("h", h)?;
         if out.len() != s * s {
             return Err(LieError::LengthMismatch {
                 what: "Q(h) output (row-major s×s)".to_string(),
@@ -476,7 +485,7 @@ impl PHallCoords {
     /// `DMatrix`, so `pc.q_matrix_col_major(h, m.as_mut_slice())` fills an `s × s` `DMatrix`).
     pub fn q_matrix_col_major(&self, h: &[f64], out: &mut [f64]) -> Result<(), LieError> {
         let s = self.len();
-        self.check("h", h.len())?;
+        self.check_finite("h", h)?;
         if out.len() != s * s {
             return Err(LieError::LengthMismatch {
                 what: "Q(h) output (column-major s×s)".to_string(),
@@ -496,9 +505,10 @@ impl PHallCoords {
     }
 
     /// `hdot = Q(h) v` (Eq 3.7) without forming the matrix and without allocating.
+    /// Error on wrong lengths or non-finite `h`, `v`.
     pub fn q_apply(&self, h: &[f64], v: &[f64], hdot: &mut [f64]) -> Result<(), LieError> {
-        self.check("h", h.len())?;
-        self.check("v", v.len())?;
+        self.check_finite("h", h)?;
+        self.check_finite("v", v)?;
         self.check("hdot", hdot.len())?;
         hdot.iter_mut().for_each(|x| *x = 0.0);
         for t in &self.terms {

@@ -29,6 +29,8 @@
 use std::collections::HashMap;
 use std::fmt;
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::LieError;
 
 /// The largest bracket length accepted (the basis grows like `m^k / k`).
@@ -37,7 +39,7 @@ pub const MAX_LENGTH: usize = 16;
 pub const MAX_BASIS_SIZE: usize = 2_000_000;
 
 /// A formal bracket expression in the generators `g1, …, gm` (0-based in code).
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Bracket {
     /// The generator `g_{i+1}` (0-based index `i`).
     Gen(usize),
@@ -168,7 +170,7 @@ impl fmt::Display for Bracket {
 }
 
 /// One element of a basis: its tree, length, factor indices and label.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct HallElement {
     /// The bracket tree.
     pub tree: Bracket,
@@ -183,7 +185,7 @@ pub struct HallElement {
 }
 
 /// Which construction produced a basis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[non_exhaustive]
 pub enum BasisKind {
     /// The P. Hall basis of Def 3.2.7 (the dissertation's, [MLS94] §8.2).

@@ -12,7 +12,7 @@
 use std::collections::{BTreeMap, HashMap};
 
 use crate::error::LieError;
-use crate::hall::{BasisKind, HallBasis};
+use crate::hall::{BasisKind, Bracket, HallBasis};
 use crate::tensor::{homogeneous_commutator, HallProjector};
 
 /// A sparse integer combination of basis elements: `(index, coefficient)`, indices increasing.
@@ -182,6 +182,37 @@ impl StructureConstants {
             });
         }
         Ok(())
+    }
+
+    /// Any bracket expression (not necessarily a basis element, e.g. `[g2,g1]` or
+    /// `[[g1,g2],[g1,[g1,g2]]]`) expanded in the basis with integer coefficients; brackets
+    /// longer than the step are 0. Error if it uses a generator beyond `m`.
+    pub fn express(&self, tree: &Bracket) -> Result<Combination, LieError> {
+        match tree {
+            Bracket::Gen(i) => {
+                let m = self.lengths.iter().take_while(|&&l| l == 1).count();
+                if *i >= m {
+                    return Err(LieError::ShapeMismatch {
+                        what: format!("generator g{}", i + 1),
+                        expected: format!("generators g1..g{m}"),
+                    });
+                }
+                Ok(vec![(*i, 1)])
+            }
+            Bracket::Br(a, b) => {
+                let ca = self.express(a)?;
+                let cb = self.express(b)?;
+                let mut acc: BTreeMap<usize, i64> = BTreeMap::new();
+                for &(i, x) in &ca {
+                    for &(j, y) in &cb {
+                        for &(l, c) in self.bracket_of(i, j) {
+                            *acc.entry(l).or_insert(0) += x * y * c;
+                        }
+                    }
+                }
+                Ok(acc.into_iter().filter(|&(_, c)| c != 0).collect())
+            }
+        }
     }
 
     /// `out = [x, y]` for Lie elements given by basis coordinates (no allocation).

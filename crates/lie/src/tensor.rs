@@ -360,7 +360,7 @@ impl Tensor {
             r.c.iter_mut().for_each(|x| *x /= n as f64);
             r.c[0] += 1.0;
         }
-        Ok(r.scale(c0.exp()))
+        finite(r.scale(c0.exp()), "exp")
     }
 
     /// `log(self) = log c + Σ_{n ≤ k} (−1)^{n+1} y^n / n` with `self = c (1 + y)`;
@@ -392,7 +392,7 @@ impl Tensor {
             std::mem::swap(&mut r, &mut tmp);
         }
         r.c[0] = c0.ln();
-        Ok(r)
+        finite(r, "log")
     }
 
     /// The multiplicative inverse `c^{-1} Σ (−y)^n` with `self = c (1 + y)`; error if `c = 0`.
@@ -414,7 +414,7 @@ impl Tensor {
             std::mem::swap(&mut r, &mut tmp);
             r.c[0] += 1.0;
         }
-        Ok(r.scale(1.0 / c0))
+        finite(r.scale(1.0 / c0), "inverse")
     }
 
     /// Coordinates of this Lie polynomial in a Hall basis (P. Hall coordinates of the first
@@ -422,6 +422,16 @@ impl Tensor {
     /// call — keep one around for repeated projections.
     pub fn to_hall_coords(&self, basis: &HallBasis) -> Result<Vec<f64>, LieError> {
         HallProjector::new(basis, self.alg.k)?.coords(self)
+    }
+}
+
+fn finite(t: Tensor, what: &str) -> Result<Tensor, LieError> {
+    if t.c.iter().all(|x| x.is_finite()) {
+        Ok(t)
+    } else {
+        Err(LieError::NonFinite {
+            what: format!("result of tensor {what} (overflow)"),
+        })
     }
 }
 

@@ -277,10 +277,14 @@ proptest! {
         a in proptest::collection::vec(-1.0f64..1.0, 14),
         b in proptest::collection::vec(-1.0f64..1.0, 14),
         cc in proptest::collection::vec(-1.0f64..1.0, 14),
-        pick in 0usize..2,
+        pick in 0usize..3,
     ) {
-        let (m, k) = [(2, 5), (3, 3)][pick];
-        let c = coords(m, k);
+        let (m, k) = [(2, 5), (3, 3), (2, 4)][pick];
+        let c = if pick == 2 {
+            PHallCoords::new(&HallBasis::lyndon(m, k).unwrap()).unwrap()
+        } else {
+            coords(m, k)
+        };
         let s = c.len();
         let v = |t: f64| (0..s).map(|i| a[i % 14] + b[i % 14] * t + cc[i % 14] * (3.0 * t).sin()).collect::<Vec<f64>>();
         let h = integrate_q(&c, &v, 200);

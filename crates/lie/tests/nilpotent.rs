@@ -99,3 +99,36 @@ proptest! {
         for i in 0..s { prop_assert!((j1[i] + j2[i] + j3[i]).abs() < 1e-12); }
     }
 }
+
+#[test]
+fn express_arbitrary_brackets() {
+    use lie::hall::Bracket;
+    let b = HallBasis::new(2, 5).unwrap();
+    let sc = StructureConstants::by_rewriting(&b).unwrap();
+    let proj = HallProjector::new(&b, 5).unwrap();
+    let alg = proj.algebra();
+    assert_eq!(
+        sc.express(&Bracket::parse("[g2,g1]").unwrap()).unwrap(),
+        vec![(2, -1)]
+    );
+    for label in [
+        "[[g1,g2],[g1,[g1,g2]]]",
+        "[[g1,[g1,g2]],[g1,g2]]",
+        "[[[g1,g2],g1],g2]",
+        "[g2,[g2,[g2,[g1,g2]]]]",
+        "[[g2,g1],[g2,[g1,g2]]]",
+        "[g1,[g1,[g1,[g1,[g1,g2]]]]]",
+    ] {
+        let t = Bracket::parse(label).unwrap();
+        let want = proj.coords(&alg.from_bracket(&t).unwrap()).unwrap();
+        let got = sc.express(&t).unwrap();
+        let mut dense = vec![0.0; b.len()];
+        for (i, c) in got {
+            dense[i] = c as f64;
+        }
+        for i in 0..b.len() {
+            assert!((dense[i] - want[i]).abs() < 1e-12, "{label}");
+        }
+    }
+    assert!(sc.express(&Bracket::parse("[g1,g3]").unwrap()).is_err());
+}

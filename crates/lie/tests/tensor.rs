@@ -81,6 +81,51 @@ fn shape_and_domain_errors() {
     assert!(a.one().to_hall_coords(&basis).is_err());
 }
 
+/// SPEC: flowing g1, g2, −g1, −g2 for ε each (time order = left-to-right product under
+/// Ṡ = S V) moves ε²[g1, g2] + O(ε³).
+#[test]
+fn group_commutator_gives_bracket() {
+    let basis = HallBasis::new(2, 3).unwrap();
+    let p = HallProjector::new(&basis, 3).unwrap();
+    let alg = p.algebra();
+    let eps = 1e-2;
+    let a = alg.generator(0).unwrap().scale(eps);
+    let b = alg.generator(1).unwrap().scale(eps);
+    let z = alg
+        .bch(&[a.clone(), b.clone(), a.scale(-1.0), b.scale(-1.0)])
+        .unwrap();
+    let c = p.coords(&z).unwrap();
+    assert!(c[0].abs() < 1e-15 && c[1].abs() < 1e-15);
+    assert!((c[2] - eps * eps).abs() < 1e-15);
+    // The cubic terms: ½ε³([g1,[g1,g2]] + [g2,[g1,g2]])... exactly, at this truncation:
+    assert!(
+        (c[3] - 0.5 * eps.powi(3)).abs() < 1e-16 && (c[4] - 0.5 * eps.powi(3)).abs() < 1e-16,
+        "{c:?}"
+    );
+}
+
+/// §3.2 prints the Jacobi identity as [f,[g,h]] + [h,[f,g]] + [g,[f,h]] = 0; the last term
+/// has the wrong sign (it should be [g,[h,f]]): the printed sum equals 2[g,[f,h]] ≠ 0.
+#[test]
+fn printed_jacobi_form_is_wrong() {
+    let alg = TensorAlgebra::new(3, 3).unwrap();
+    let (f, g, h) = (
+        alg.generator(0).unwrap(),
+        alg.generator(1).unwrap(),
+        alg.generator(2).unwrap(),
+    );
+    let printed = f
+        .bracket(&g.bracket(&h).unwrap())
+        .unwrap()
+        .add(&h.bracket(&f.bracket(&g).unwrap()).unwrap())
+        .unwrap()
+        .add(&g.bracket(&f.bracket(&h).unwrap()).unwrap())
+        .unwrap();
+    let two_gfh = g.bracket(&f.bracket(&h).unwrap()).unwrap().scale(2.0);
+    assert!(printed.norm_inf() > 0.5);
+    assert!(printed.max_abs_diff(&two_gfh).unwrap() < 1e-15);
+}
+
 #[test]
 fn bch_low_orders() {
     // log(e^a e^b) = a + b + ½[a,b] + 1/12([a,[a,b]] + [b,[b,a]]) − 1/24 [b,[a,[a,b]]] + O(5).

@@ -1,5 +1,5 @@
 //! The P. Hall basis (Def 3.2.7–3.2.8) and the Lyndon basis of the free Lie algebra on `m`
-//! generators, up to a maximal bracket length `k` ([Reu93] ch. 4, [MLS94] §8.2, [LS91]).
+//! generators, up to a maximal bracket length `k` ([Reu93] ch. 4, [MLS94] ch. 7–8, [LS91]).
 //!
 //! # Conventions (read this before indexing into a basis)
 //!
@@ -188,9 +188,9 @@ pub struct HallElement {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[non_exhaustive]
 pub enum BasisKind {
-    /// The P. Hall basis of Def 3.2.7 (the dissertation's, [MLS94] §8.2).
+    /// The P. Hall basis of Def 3.2.7 (the dissertation's, [MLS94] ch. 7–8).
     PHall,
-    /// The Lyndon basis (standard bracketing of Lyndon words, [Reu93] §5.1).
+    /// The Lyndon basis (standard bracketing of Lyndon words, [Reu93] ch. 5).
     Lyndon,
 }
 
@@ -261,7 +261,7 @@ fn witt_dimension_f64(m: usize, len: usize) -> f64 {
     s / len as f64
 }
 
-/// Witt's formula ([Reu93] Cor 4.14): the dimension of the length-`len` part of the free Lie
+/// Witt's formula ([Reu93]): the dimension of the length-`len` part of the free Lie
 /// algebra on `m` generators, `(1/len) Σ_{d | len} μ(d) m^{len/d}`. Returns `None` on overflow.
 pub fn witt_dimension(m: usize, len: usize) -> Option<usize> {
     if len == 0 {
@@ -334,7 +334,7 @@ impl HallBasis {
     }
 
     /// The Lyndon basis on `m` generators up to length `max_len` (standard bracketing of the
-    /// Lyndon words, [Reu93] Thm 5.1), ordered by length then lexicographically.
+    /// Lyndon words, [Reu93] ch. 5), ordered by length then lexicographically.
     pub fn lyndon(m: usize, max_len: usize) -> Result<HallBasis, LieError> {
         check_size(m, max_len)?;
         // Duval's algorithm: all Lyndon words of length ≤ max_len in lexicographic order.

@@ -3,7 +3,7 @@
 //! the nilpotency assumption of §3.3 / Def 3.2.9), and brackets of elements in coordinates.
 //!
 //! The constants are integers (the Hall polynomials form a ℤ-basis of the free Lie ring,
-//! [Reu93] Thm 4.9) and are stored exactly as `i64`. Two independent constructions:
+//! [Reu93] ch. 4) and are stored exactly as `i64`. Two independent constructions:
 //! [`StructureConstants::new`] projects the tensor-algebra bracket onto the basis (any basis)
 //! and rounds, checking that the projection was integral; [`StructureConstants::by_rewriting`]
 //! uses the classical Hall rewriting with the Jacobi identity (P. Hall bases only), in exact
@@ -104,7 +104,7 @@ impl StructureConstants {
     }
 
     /// Structure constants of a P. Hall basis by the classical rewriting algorithm
-    /// ([Reu93] §4.2; M. Hall's collection): for `a < b` with `b = [x, y]`, `x > a`, use the
+    /// ([Reu93] ch. 4; M. Hall's collection): for `a < b` with `b = [x, y]`, `x > a`, use the
     /// Jacobi identity `[a,[x,y]] = [[a,x],y] + [x,[a,y]]` and recurse; exact integers.
     pub fn by_rewriting(basis: &HallBasis) -> Result<StructureConstants, LieError> {
         if basis.kind() != BasisKind::PHall {

@@ -3,7 +3,7 @@
 //!
 //! Products, `exp`, `log`, inverses, the commutator bracket `[a, b] = ab − ba` (§3.3,
 //! `b3 = [b1, b2] := b1 b2 − b2 b1`), the Baker–Campbell–Hausdorff product
-//! `bch(x1, …, xn) = log(e^{x1} ··· e^{xn})` ([Reu93] §3.1), and the projection of a Lie
+//! `bch(x1, …, xn) = log(e^{x1} ··· e^{xn})` ([Reu93] ch. 3), and the projection of a Lie
 //! polynomial onto a Hall basis ([`HallProjector`]).
 //!
 //! # Representation
@@ -168,7 +168,7 @@ impl TensorAlgebra {
     }
 
     /// `bch(x1, …, xn) = log(e^{x1} e^{x2} ··· e^{xn})` (Campbell–Baker–Hausdorff, §3.3,
-    /// [Reu93] §3.1), truncated at degree k. The empty product gives 0.
+    /// [Reu93] ch. 3), truncated at degree k. The empty product gives 0.
     pub fn bch(&self, xs: &[Tensor]) -> Result<Tensor, LieError> {
         let mut p = self.one();
         for x in xs {

@@ -306,3 +306,13 @@ proptest! {
         for i in 0..14 { prop_assert!((h[i] - exact[i]).abs() < 1e-9); }
     }
 }
+
+#[test]
+fn one_generator_is_abelian() {
+    let c = coords(1, 4);
+    assert_eq!(c.len(), 1);
+    let mut q = [0.0];
+    c.q_matrix(&[0.3], &mut q).unwrap();
+    assert_eq!(q, [1.0]);
+    assert_eq!(c.forward_from_backward(&[0.3]).unwrap(), vec![0.3]);
+}

@@ -80,9 +80,13 @@ impl Poly {
     /// `self += c · other`.
     pub fn add_scaled(&mut self, other: &Poly, c: f64) {
         for (mono, &v) in &other.terms {
+            let add = c * v;
             let e = self.terms.entry(mono.clone()).or_insert(0.0);
-            *e += c * v;
-            if e.abs() < 1e-14 {
+            let old = *e;
+            *e += add;
+            // Drop exact zeros and cancellations down to rounding (relative test: the
+            // coefficients are rationals like 1/n!, which can be tiny but are never noise).
+            if e.abs() <= 1e-13 * old.abs().max(add.abs()) {
                 self.terms.remove(mono);
             }
         }
@@ -122,7 +126,7 @@ impl Poly {
                 *out.terms.entry(m).or_insert(0.0) += a * b;
             }
         }
-        out.terms.retain(|_, v| v.abs() >= 1e-14);
+        out.terms.retain(|_, v| *v != 0.0);
         out
     }
 

@@ -316,3 +316,44 @@ fn one_generator_is_abelian() {
     assert_eq!(q, [1.0]);
     assert_eq!(c.forward_from_backward(&[0.3]).unwrap(), vec![0.3]);
 }
+
+/// Q(h) is weighted-homogeneous: with weight l(B_i) for h_i, Q[r][c] has weight l(B_r) − l(B_c).
+#[test]
+fn q_is_weighted_homogeneous() {
+    let c = coords(2, 6);
+    let len: Vec<usize> = c.basis().elements().iter().map(|e| e.length).collect();
+    let mut nonzero = 0;
+    for r in 0..c.len() {
+        for col in 0..c.len() {
+            let p = c.q_entry(r, col);
+            for (mono, _) in p.terms() {
+                let w: usize = mono.iter().map(|&v| len[v as usize]).sum();
+                assert_eq!(w + len[col], len[r], "Q[{r}][{col}]");
+                nonzero += 1;
+            }
+        }
+    }
+    assert_eq!(nonzero, c.q_term_count());
+}
+
+/// The largest case named in the brief: m = 2, k = 8 (71 coordinates), one random input.
+#[test]
+fn q_integration_m2_k8() {
+    let c = coords(2, 8);
+    let s = c.len();
+    let a = pseudo(s, 0.37);
+    let b = pseudo(s, 1.91);
+    let v = |t: f64| {
+        (0..s)
+            .map(|i| 0.6 * a[i] + 0.4 * b[i] * t)
+            .collect::<Vec<f64>>()
+    };
+    let h = integrate_q(&c, &v, 100);
+    let s_t = integrate_s(&c, &v, 100);
+    let err = c
+        .group_from_backward(&h)
+        .unwrap()
+        .max_abs_diff(&s_t)
+        .unwrap();
+    assert!(err < 1e-8, "{err}");
+}

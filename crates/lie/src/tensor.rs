@@ -425,6 +425,52 @@ impl Tensor {
     }
 }
 
+impl std::fmt::Display for Tensor {
+    /// The nonzero terms, e.g. `b1b2 - b2b1` or `1 + 0.5*b1b1` (`0` for the zero tensor).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let TensorAlgebra { m, k, off } = self.alg;
+        let mut first = true;
+        for l in 0..=k {
+            for (i, &c) in self.c[off[l]..off[l + 1]].iter().enumerate() {
+                if c == 0.0 {
+                    continue;
+                }
+                let mut word = String::new();
+                let mut rest = i;
+                let mut letters = vec![0usize; l];
+                for p in (0..l).rev() {
+                    letters[p] = rest % m;
+                    rest /= m;
+                }
+                for a in letters {
+                    word.push('b');
+                    word.push_str(&(a + 1).to_string());
+                }
+                let (sign, a) = if c < 0.0 { ("-", -c) } else { ("+", c) };
+                if first {
+                    if sign == "-" {
+                        f.write_str("-")?;
+                    }
+                } else {
+                    write!(f, " {sign} ")?;
+                }
+                first = false;
+                if word.is_empty() {
+                    write!(f, "{a}")?;
+                } else if a == 1.0 {
+                    f.write_str(&word)?;
+                } else {
+                    write!(f, "{a}*{word}")?;
+                }
+            }
+        }
+        if first {
+            f.write_str("0")?;
+        }
+        Ok(())
+    }
+}
+
 fn finite(t: Tensor, what: &str) -> Result<Tensor, LieError> {
     if t.c.iter().all(|x| x.is_finite()) {
         Ok(t)

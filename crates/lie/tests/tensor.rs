@@ -35,6 +35,9 @@ fn b4_expansion_of_section_3_3() {
     want.axpy(-2.0, &alg.word(&[0, 1, 0], 1.0).unwrap())
         .unwrap();
     assert_eq!(t, want);
+    assert_eq!(t.to_string(), "b1b1b2 - 2*b1b2b1 + b2b1b1");
+    assert_eq!(alg.zero().to_string(), "0");
+    assert_eq!(alg.one().to_string(), "1");
     // Longer than k: truncated to zero.
     let alg2 = TensorAlgebra::new(2, 2).unwrap();
     assert_eq!(

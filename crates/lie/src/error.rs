@@ -20,4 +20,60 @@ pub enum LieError {
     /// A system description could not be parsed or is inconsistent.
     #[error("system definition: {0}")]
     System(String),
+    /// A system file or expression did not parse; `location` names where (file:line:column,
+    /// field and component).
+    #[error("{location}: {message}")]
+    Parse {
+        /// Where: `file:line:column (field g1, component 3)` or similar.
+        location: String,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// Sizes disagree (a point of the wrong dimension, fields on different spaces).
+    #[error("{what}: expected dimension {expected}, found {found}")]
+    Dimension {
+        /// What was being done.
+        what: String,
+        /// The dimension expected.
+        expected: usize,
+        /// The dimension found.
+        found: usize,
+    },
+    /// A field is unusable (non-finite constant, …).
+    #[error("field {field}: {message}")]
+    InvalidField {
+        /// Which field.
+        field: String,
+        /// What was wrong.
+        message: String,
+    },
+    /// No built-in system has this name and no file exists at this path.
+    #[error("unknown system '{name}' (expected a file or one of: {known})")]
+    UnknownSystem {
+        /// The name given.
+        name: String,
+        /// The built-in names.
+        known: String,
+    },
+    /// A file could not be read.
+    #[error("cannot read {path}: {message}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The OS message.
+        message: String,
+    },
+    /// A bracket names a generator the system does not have.
+    #[error("bracket {bracket} uses generator g{index}, but the system has {count} fields")]
+    UnknownGenerator {
+        /// The bracket, printed.
+        bracket: String,
+        /// The 1-based generator index.
+        index: usize,
+        /// Number of fields of the system.
+        count: usize,
+    },
+    /// A computation is degenerate at the given point (dependent constraints, zero pivot).
+    #[error("degenerate: {0}")]
+    Degenerate(String),
 }

@@ -75,7 +75,7 @@ pub enum LieError {
     /// A system file or expression did not parse; `location` names where (file:line:column,
     /// field and component).
     #[error("{location}: {message}")]
-    Parse {
+    SystemParse {
         /// Where: `file:line:column (field g1, component 3)` or similar.
         location: String,
         /// What was wrong and what was expected.

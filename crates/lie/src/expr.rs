@@ -360,9 +360,18 @@ impl Expr {
                 None => Expr::Pow(Box::new(Expr::Pow(b, m)), n),
             },
             (Expr::Mul(fs), n) => Expr::product(fs.into_iter().map(|f| f.powi(n)).collect()),
-            (Expr::Add(ts), n) if n > 0 && n <= 8 => {
-                Expr::product(std::iter::repeat_n(Expr::Add(ts), n as usize).collect())
+            (Expr::Add(ts), n) if n < 0 => {
+                // (C·S)^n = C^n·S^n with the common monomial C factored out, so that
+                // 1/(a·(b + c)) is canonical however the product was formed.
+                let (common, rest) = factor_common(ts);
+                match rest {
+                    Expr::Add(ts) => {
+                        Expr::product(vec![common.powi(n), Expr::Pow(Box::new(Expr::Add(ts)), n)])
+                    }
+                    other => Expr::product(vec![common.powi(n), other.powi(n)]),
+                }
             }
+            (Expr::Add(ts), n) if n > 0 && n <= 8 => Expr::product(vec![Expr::Add(ts); n as usize]),
             (b, n) => Expr::Pow(Box::new(b), n),
         }
     }
@@ -519,6 +528,54 @@ impl Expr {
     }
 }
 
+/// Split a sum into its common monomial (with the first term's coefficient) and the quotient
+/// sum: `2·x·y + 4·x = 2·x·(y + 2)`.
+fn factor_common(ts: Vec<Expr>) -> (Expr, Expr) {
+    let split: Vec<(f64, Vec<(Expr, i32)>)> = ts
+        .iter()
+        .map(|t| {
+            let (c, r) = split_coeff(t.clone());
+            (c, factors_of(&r).into_iter().map(split_pow).collect())
+        })
+        .collect();
+    let Some((c0, first)) = split.first() else {
+        return (Expr::one(), Expr::sum(ts));
+    };
+    let mut common: Vec<(Expr, i32)> = Vec::new();
+    for (b, n0) in first {
+        let mut e = *n0;
+        let mut ok = true;
+        for (_, fs) in &split[1..] {
+            match fs.iter().find(|(b2, _)| b2 == b) {
+                Some((_, n)) if (*n > 0) == (e > 0) => {
+                    e = if e > 0 { e.min(*n) } else { e.max(*n) };
+                }
+                _ => {
+                    ok = false;
+                    break;
+                }
+            }
+        }
+        if ok {
+            common.push((b.clone(), e));
+        }
+    }
+    let c0 = if *c0 == 0.0 { 1.0 } else { *c0 };
+    if common.is_empty() && c0 == 1.0 {
+        return (Expr::one(), Expr::Add(ts));
+    }
+    let mut cf: Vec<Expr> = common.into_iter().map(|(b, n)| b.powi(n)).collect();
+    cf.push(Expr::Num(c0));
+    let c = Expr::product(cf);
+    let inv = c.clone().powi(-1);
+    let rest = Expr::sum(
+        ts.into_iter()
+            .map(|t| Expr::product(vec![t, inv.clone()]))
+            .collect(),
+    );
+    (c, rest)
+}
+
 /// `a·sin²u + a·cos²u → a` inside a collected sum (the identity sin² + cos² = 1).
 fn pythagoras(terms: &mut Vec<(f64, Expr)>, constant: &mut f64) {
     let mut changed = true;
@@ -540,6 +597,52 @@ fn pythagoras(terms: &mut Vec<(f64, Expr)>, constant: &mut f64) {
                     .filter(|(j, _)| *j != k)
                     .map(|(_, f)| f.clone())
                     .collect();
+                // b·X − b·X·sin²u = b·X·cos²u when X holds a negative power of cos u
+                // (sec² − tan² = 1 and kin).
+                let x = Expr::product(cofactor.clone());
+                let x_has_sec = factors_of(&x).iter().any(|g| {
+                    matches!(g, Expr::Pow(b, n) if *n < 0
+                        && matches!(&**b, Expr::Fun(Func::Cos, v) if **v == **u))
+                });
+                if x_has_sec {
+                    if let Some(j) = (0..terms.len())
+                        .find(|&j| j != i && terms[j].1 == x && terms[j].0 == -terms[i].0)
+                    {
+                        let b = terms[j].0;
+                        let (hi, lo) = if i > j { (i, j) } else { (j, i) };
+                        terms.remove(hi);
+                        terms.remove(lo);
+                        let cos2 = Expr::Pow(Box::new(Expr::Fun(Func::Cos, u.clone())), 2);
+                        let (c2, r) = split_coeff(Expr::scale(b, Expr::product(vec![x, cos2])));
+                        if let Expr::Num(one) = r {
+                            *constant += c2 * one;
+                        } else {
+                            match terms.iter_mut().find(|(_, r0)| *r0 == r) {
+                                Some(t) => t.0 += c2,
+                                None => terms.push((c2, r)),
+                            }
+                            terms.retain(|(c, _)| *c != 0.0);
+                            terms.sort_by(|a, b| a.1.cmp(&b.1));
+                        }
+                        changed = true;
+                        break 'outer;
+                    }
+                }
+                if partner == Expr::Num(1.0) && *constant == terms[i].0 {
+                    // c + c·sin²u·cos⁻²u = c·cos⁻²u  (1 + tan² = sec²)
+                    let c = terms[i].0;
+                    terms.remove(i);
+                    *constant -= c;
+                    let (c2, r) = split_coeff(Expr::scale(c, Expr::product(cofactor)));
+                    match terms.iter_mut().find(|(_, r0)| *r0 == r) {
+                        Some(t) => t.0 += c2,
+                        None => terms.push((c2, r)),
+                    }
+                    terms.retain(|(c, _)| *c != 0.0);
+                    terms.sort_by(|a, b| a.1.cmp(&b.1));
+                    changed = true;
+                    break 'outer;
+                }
                 for j in 0..terms.len() {
                     if j != i && terms[j].1 == partner && terms[j].0 == terms[i].0 {
                         let c = terms[i].0;
@@ -815,7 +918,9 @@ fn lex(src: &str) -> Result<(Vec<(Tok, usize)>, usize), ParseError> {
         let c = chars[i];
         if c.is_whitespace() {
             i += 1;
-        } else if c.is_ascii_digit() || (c == '.' && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit())) {
+        } else if c.is_ascii_digit()
+            || (c == '.' && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit()))
+        {
             let start = i;
             while i < chars.len() && (chars[i].is_ascii_digit() || chars[i] == '.') {
                 i += 1;
@@ -1054,7 +1159,9 @@ impl Parser<'_> {
             Some(Tok::Op(c)) => self.err(format!(
                 "unexpected '{c}' (expected a number, a name or '(')"
             )),
-            None => self.err("unexpected end of expression (expected a number, a name or '(')".into()),
+            None => {
+                self.err("unexpected end of expression (expected a number, a name or '(')".into())
+            }
         }
     }
 }

@@ -41,7 +41,10 @@ const BUILTIN: &[(&str, &str)] = &[
     ("car", include_str!("../systems/car.toml")),
     ("unicycle", include_str!("../systems/unicycle.toml")),
     ("sphere-plane", include_str!("../systems/sphere-plane.toml")),
-    ("sphere-sphere", include_str!("../systems/sphere-sphere.toml")),
+    (
+        "sphere-sphere",
+        include_str!("../systems/sphere-sphere.toml"),
+    ),
     ("brockett", include_str!("../systems/brockett.toml")),
 ];
 
@@ -149,7 +152,7 @@ impl System {
         };
         let file: FileSystem = toml::from_str(text).map_err(|e| {
             let at = e.span().map(|s| s.start).unwrap_or(0);
-            LieError::Parse {
+            LieError::SystemParse {
                 location: loc(at, ""),
                 message: e.message().to_string(),
             }
@@ -158,7 +161,7 @@ impl System {
         let state_span = file.state.span();
         let state = file.state.into_inner();
         if state.is_empty() {
-            return Err(LieError::Parse {
+            return Err(LieError::SystemParse {
                 location: loc(state_span.start, "state"),
                 message: "the state list is empty (expected at least one variable name)".into(),
             });
@@ -167,7 +170,7 @@ impl System {
         let mut seen: Vec<&str> = Vec::new();
         for name in state.iter().chain(param_names.iter()) {
             if !is_ident(name) || RESERVED.contains(&name.as_str()) {
-                return Err(LieError::Parse {
+                return Err(LieError::SystemParse {
                     location: loc(state_span.start, "state/params"),
                     message: format!(
                         "'{name}' is not a usable name (expected letters, digits and _, not a \
@@ -176,7 +179,7 @@ impl System {
                 });
             }
             if seen.contains(&name.as_str()) {
-                return Err(LieError::Parse {
+                return Err(LieError::SystemParse {
                     location: loc(state_span.start, "state/params"),
                     message: format!("'{name}' is declared twice"),
                 });
@@ -187,7 +190,7 @@ impl System {
         for (k, v) in &file.params {
             let val = *v.get_ref();
             if !val.is_finite() {
-                return Err(LieError::Parse {
+                return Err(LieError::SystemParse {
                     location: loc(v.span().start, &format!("parameter {k}")),
                     message: format!("value {val} is not finite"),
                 });
@@ -195,7 +198,7 @@ impl System {
             param_values.push(val);
         }
         if file.field.is_empty() {
-            return Err(LieError::Parse {
+            return Err(LieError::SystemParse {
                 location: loc(text.len(), ""),
                 message: "no [[field]] given (expected at least one control field)".into(),
             });
@@ -209,7 +212,7 @@ impl System {
             let comps_span = ff.components.span();
             let comps = ff.components.get_ref();
             if comps.len() != n {
-                return Err(LieError::Parse {
+                return Err(LieError::SystemParse {
                     location: loc(comps_span.start, &format!("field {fname}")),
                     message: format!(
                         "{} components, expected {n} (one per state variable: {})",
@@ -224,7 +227,7 @@ impl System {
                 let e = parse(s, &state, &param_names).map_err(|pe| {
                     // byte offset of the character inside the TOML string (after the quote)
                     let inner: usize = s.chars().take(pe.pos).map(char::len_utf8).sum();
-                    LieError::Parse {
+                    LieError::SystemParse {
                         location: loc(
                             c.span().start + 1 + inner,
                             &format!("field {fname}, component {} '{s}'", ci + 1),
@@ -242,7 +245,7 @@ impl System {
             Some(d) => {
                 let v = *d.get_ref();
                 if !(1..=12).contains(&v) {
-                    return Err(LieError::Parse {
+                    return Err(LieError::SystemParse {
                         location: loc(d.span().start, "depth"),
                         message: format!("depth {v} out of range (expected 1..=12)"),
                     });
@@ -256,7 +259,7 @@ impl System {
                 let span = a.span();
                 let v = a.into_inner();
                 if v.len() != n || v.iter().any(|x| !x.is_finite()) {
-                    return Err(LieError::Parse {
+                    return Err(LieError::SystemParse {
                         location: loc(span.start, "at"),
                         message: format!("expected {n} finite numbers, one per state variable"),
                     });
@@ -441,13 +444,16 @@ impl System {
     /// (Eq 3.3) and cached, so repeated and shared sub-brackets cost nothing.
     pub fn bracket_field(&self, b: &Bracket) -> Result<Arc<Field>, LieError> {
         match b {
-            Bracket::Gen(i) => self.fields.get(*i).cloned().ok_or_else(|| {
-                LieError::UnknownGenerator {
-                    bracket: bracket_label(b),
-                    index: i + 1,
-                    count: self.fields.len(),
-                }
-            }),
+            Bracket::Gen(i) => {
+                self.fields
+                    .get(*i)
+                    .cloned()
+                    .ok_or_else(|| LieError::UnknownGenerator {
+                        bracket: bracket_label(b),
+                        index: i + 1,
+                        count: self.fields.len(),
+                    })
+            }
             Bracket::Br(l, r) => {
                 let key = bracket_label(b);
                 if let Ok(c) = self.cache.lock() {
@@ -481,7 +487,7 @@ impl System {
 
     /// Parse an expression in this system's variables and parameters.
     pub fn parse_expr(&self, src: &str) -> Result<Expr, LieError> {
-        parse(src, &self.state, &self.param_names).map_err(|e| LieError::Parse {
+        parse(src, &self.state, &self.param_names).map_err(|e| LieError::SystemParse {
             location: format!("expression '{src}' character {}", e.pos + 1),
             message: e.message,
         })
@@ -531,12 +537,10 @@ impl System {
     }
 }
 
-/// `g1`, `[g1,g2]`, `[g1,[g1,g2]]` for a bracket tree (`Gen(i)` is g_{i+1}).
+/// `g1`, `[g1,g2]`, `[g1,[g1,g2]]` for a bracket tree (`Gen(i)` is g_{i+1}); the same as
+/// [`Bracket::label`].
 pub fn bracket_label(b: &Bracket) -> String {
-    match b {
-        Bracket::Gen(i) => format!("g{}", i + 1),
-        Bracket::Br(l, r) => format!("[{},{}]", bracket_label(l), bracket_label(r)),
-    }
+    b.label()
 }
 
 /// The chained form of order N (N ≥ 3): x1' = u1, x2' = u2, x_{k+1}' = x_k u1 ([MS93]).

@@ -204,23 +204,38 @@ impl Expr {
     pub fn sum(terms: Vec<Expr>) -> Expr {
         let mut flat = Vec::with_capacity(terms.len());
         let mut constant = 0.0;
+        let mut constant_abs = 0.0;
         let mut stack = terms;
         while let Some(t) = stack.pop() {
             match t {
                 Expr::Add(ts) => stack.extend(ts),
-                Expr::Num(c) => constant += c,
+                Expr::Num(c) => {
+                    constant += c;
+                    constant_abs += c.abs();
+                }
                 other => flat.push(split_coeff(other)),
             }
         }
+        // Cancellation of floating-point coefficients: a sum that is zero up to the round-off
+        // of adding its parts (a few ulps of their magnitudes) is zero.
+        let negligible = |c: f64, abs: f64| c == 0.0 || c.abs() <= 8.0 * f64::EPSILON * abs;
+        if negligible(constant, constant_abs) {
+            constant = 0.0;
+        }
         flat.sort_by(|a, b| a.1.cmp(&b.1));
-        let mut collected: Vec<(f64, Expr)> = Vec::with_capacity(flat.len());
+        let mut collected: Vec<(f64, Expr, f64)> = Vec::with_capacity(flat.len());
         for (c, r) in flat {
             match collected.last_mut() {
-                Some((c0, r0)) if *r0 == r => *c0 += c,
-                _ => collected.push((c, r)),
+                Some((c0, r0, a0)) if *r0 == r => {
+                    *c0 += c;
+                    *a0 += c.abs();
+                }
+                _ => collected.push((c, r, c.abs())),
             }
         }
-        collected.retain(|(c, _)| *c != 0.0);
+        collected.retain(|(c, _, a)| !negligible(*c, *a));
+        let mut collected: Vec<(f64, Expr)> =
+            collected.into_iter().map(|(c, r, _)| (c, r)).collect();
         pythagoras(&mut collected, &mut constant);
         let mut out: Vec<Expr> = Vec::with_capacity(collected.len() + 1);
         if constant != 0.0 {
@@ -791,6 +806,7 @@ impl<'a> ExprDisplay<'a> {
                 },
             })
             .collect();
+        items.sort_by(|a, b| a.base.cmp(b.base));
         let mut extra: Vec<PFactor<'a>> = Vec::new();
         for i in 0..items.len() {
             let (Expr::Fun(Func::Sin, u), a) = (items[i].base, items[i].exp) else {
@@ -1277,6 +1293,14 @@ impl Compiler<'_> {
             Op::Fun(f, a) => c(a, &self.ops).map(|x| f.apply(x)),
             _ => None,
         };
+        // x·1 = x, x/1 = x
+        let is_one =
+            |s: u32, ops: &Vec<Op>| matches!(ops.get(s as usize), Some(Op::Const(v)) if *v == 1.0);
+        match op {
+            Op::Mul(a, b) if folded.is_none() && is_one(a, &self.ops) => return b,
+            Op::Mul(a, b) | Op::Div(a, b) if folded.is_none() && is_one(b, &self.ops) => return a,
+            _ => {}
+        }
         let op = folded.map_or(op, Op::Const);
         let k = key(op);
         if let Some(&s) = self.memo.get(&k) {

@@ -119,3 +119,96 @@ fn unknown_generator_is_an_error() {
     let car = System::builtin("car").unwrap();
     assert!(car.bracket_field(&b("[g1,g3]")).is_err());
 }
+
+fn err(text: &str) -> String {
+    System::from_toml_str(text, "bad.toml")
+        .unwrap_err()
+        .to_string()
+}
+
+/// Malformed system files give errors that say where: file:line:column, field and component.
+#[test]
+fn malformed_files_name_the_location() {
+    // unknown variable: line 4, column 34 is the 't' of "thetaa"
+    let e = err(r#"state = ["x", "y", "theta"]
+
+[[field]]
+components = ["cos(theta)", "sin(thetaa)", "0"]
+"#);
+    assert!(e.starts_with("bad.toml:4:34 (field g1, component 2"), "{e}");
+    assert!(e.contains("unknown variable 'thetaa'"), "{e}");
+
+    // bad expression
+    let e = err(r#"state = ["x", "y"]
+[[field]]
+components = ["1", "0"]
+[[field]]
+components = ["x +* y", "0"]
+"#);
+    assert!(e.starts_with("bad.toml:5:"), "{e}");
+    assert!(e.contains("field g2, component 1"), "{e}");
+
+    // wrong dimension
+    let e = err(r#"state = ["x", "y", "z"]
+[[field]]
+components = ["1", "0"]
+"#);
+    assert!(e.starts_with("bad.toml:3:14 (field g1)"), "{e}");
+    assert!(e.contains("2 components, expected 3"), "{e}");
+
+    // TOML syntax error and unknown keys carry the TOML position
+    let e = err("state = [\"x\"\n[[field]]\n");
+    assert!(e.starts_with("bad.toml:"), "{e}");
+    let e = err("state = [\"x\"]\nsate = 1\n[[field]]\ncomponents = [\"1\"]\n");
+    assert!(e.starts_with("bad.toml:2:1") && e.contains("sate"), "{e}");
+
+    // other inconsistencies
+    assert!(err("state = []\n[[field]]\ncomponents = []\n").contains("empty"));
+    assert!(err("state = [\"x\"]\n").contains("no [[field]]"));
+    assert!(
+        err("state = [\"x\", \"x\"]\n[[field]]\ncomponents = [\"1\", \"0\"]\n").contains("twice")
+    );
+    assert!(
+        err("state = [\"sin\"]\n[[field]]\ncomponents = [\"1\"]\n").contains("not a usable name")
+    );
+    assert!(
+        err("state = [\"x\"]\nat = [1.0, 2.0]\n[[field]]\ncomponents = [\"1\"]\n").contains("at")
+    );
+    assert!(err("state = [\"x\"]\ndepth = 0\n[[field]]\ncomponents = [\"1\"]\n").contains("depth"));
+    assert!(
+        err("state = [\"x\"]\n[params]\nx = 1.0\n[[field]]\ncomponents = [\"1\"]\n")
+            .contains("twice")
+    );
+    assert!(
+        err("state = [\"x\"]\n[params]\nk = nan\n[[field]]\ncomponents = [\"k\"]\n")
+            .contains("finite")
+    );
+}
+
+#[test]
+fn load_by_name_or_path() {
+    assert_eq!(System::load("car").unwrap().name(), "car");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("systems/brockett.toml");
+    assert_eq!(
+        System::load(path.to_str().unwrap()).unwrap().name(),
+        "brockett"
+    );
+    let e = System::load("/no/such/file.toml").unwrap_err().to_string();
+    assert!(e.contains("unknown system"), "{e}");
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(500))]
+    /// No panic on arbitrary text, nor on almost-valid files with random component strings.
+    #[test]
+    fn system_parser_never_panics(s in "\\PC{0,60}", comp in "[a-z0-9+*/^() .-]{0,20}") {
+        let _ = System::from_toml_str(&s, "fuzz");
+        let text = format!(
+            "state = [\"x\", \"y\"]\n[params]\nl = 2.0\n[[field]]\ncomponents = [{:?}, \"1\"]\n",
+            comp
+        );
+        if let Ok(sys) = System::from_toml_str(&text, "fuzz") {
+            let _ = sys.bracket_of(0, 0);
+        }
+    }
+}

@@ -22,12 +22,15 @@ struct Cli {
 enum Command {
     /// Run the default suite and write the report (the README's main command).
     Run(cmd::run::Args),
+    /// Lie brackets of a system: P. Hall basis, values, involutive closure, rank condition.
+    Lie(cmd::lie::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),
+        Command::Lie(args) => cmd::lie::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

@@ -3,7 +3,7 @@
 //!
 //! Products, `exp`, `log`, inverses, the commutator bracket `[a, b] = ab − ba` (§3.3,
 //! `b3 = [b1, b2] := b1 b2 − b2 b1`), the Baker–Campbell–Hausdorff product
-//! `bch(x1, …, xn) = log(e^{x1} ··· e^{xn})` ([Reu93] §3.1), and the projection of a Lie
+//! `bch(x1, …, xn) = log(e^{x1} ··· e^{xn})` ([Reu93] ch. 3), and the projection of a Lie
 //! polynomial onto a Hall basis ([`HallProjector`]).
 //!
 //! # Representation
@@ -168,7 +168,7 @@ impl TensorAlgebra {
     }
 
     /// `bch(x1, …, xn) = log(e^{x1} e^{x2} ··· e^{xn})` (Campbell–Baker–Hausdorff, §3.3,
-    /// [Reu93] §3.1), truncated at degree k. The empty product gives 0.
+    /// [Reu93] ch. 3), truncated at degree k. The empty product gives 0.
     pub fn bch(&self, xs: &[Tensor]) -> Result<Tensor, LieError> {
         let mut p = self.one();
         for x in xs {
@@ -360,7 +360,7 @@ impl Tensor {
             r.c.iter_mut().for_each(|x| *x /= n as f64);
             r.c[0] += 1.0;
         }
-        Ok(r.scale(c0.exp()))
+        finite(r.scale(c0.exp()), "exp")
     }
 
     /// `log(self) = log c + Σ_{n ≤ k} (−1)^{n+1} y^n / n` with `self = c (1 + y)`;
@@ -392,7 +392,7 @@ impl Tensor {
             std::mem::swap(&mut r, &mut tmp);
         }
         r.c[0] = c0.ln();
-        Ok(r)
+        finite(r, "log")
     }
 
     /// The multiplicative inverse `c^{-1} Σ (−y)^n` with `self = c (1 + y)`; error if `c = 0`.
@@ -414,7 +414,7 @@ impl Tensor {
             std::mem::swap(&mut r, &mut tmp);
             r.c[0] += 1.0;
         }
-        Ok(r.scale(1.0 / c0))
+        finite(r.scale(1.0 / c0), "inverse")
     }
 
     /// Coordinates of this Lie polynomial in a Hall basis (P. Hall coordinates of the first
@@ -422,6 +422,62 @@ impl Tensor {
     /// call — keep one around for repeated projections.
     pub fn to_hall_coords(&self, basis: &HallBasis) -> Result<Vec<f64>, LieError> {
         HallProjector::new(basis, self.alg.k)?.coords(self)
+    }
+}
+
+impl std::fmt::Display for Tensor {
+    /// The nonzero terms, e.g. `b1b2 - b2b1` or `1 + 0.5*b1b1` (`0` for the zero tensor).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let TensorAlgebra { m, k, off } = self.alg;
+        let mut first = true;
+        for l in 0..=k {
+            for (i, &c) in self.c[off[l]..off[l + 1]].iter().enumerate() {
+                if c == 0.0 {
+                    continue;
+                }
+                let mut word = String::new();
+                let mut rest = i;
+                let mut letters = vec![0usize; l];
+                for p in (0..l).rev() {
+                    letters[p] = rest % m;
+                    rest /= m;
+                }
+                for a in letters {
+                    word.push('b');
+                    word.push_str(&(a + 1).to_string());
+                }
+                let (sign, a) = if c < 0.0 { ("-", -c) } else { ("+", c) };
+                if first {
+                    if sign == "-" {
+                        f.write_str("-")?;
+                    }
+                } else {
+                    write!(f, " {sign} ")?;
+                }
+                first = false;
+                if word.is_empty() {
+                    write!(f, "{a}")?;
+                } else if a == 1.0 {
+                    f.write_str(&word)?;
+                } else {
+                    write!(f, "{a}*{word}")?;
+                }
+            }
+        }
+        if first {
+            f.write_str("0")?;
+        }
+        Ok(())
+    }
+}
+
+fn finite(t: Tensor, what: &str) -> Result<Tensor, LieError> {
+    if t.c.iter().all(|x| x.is_finite()) {
+        Ok(t)
+    } else {
+        Err(LieError::NonFinite {
+            what: format!("result of tensor {what} (overflow)"),
+        })
     }
 }
 
@@ -659,6 +715,17 @@ impl HallProjector {
     /// basis elements of length `l`); error if that part is not a Lie polynomial.
     pub fn coords_of_degree(&self, t: &Tensor, l: usize, out: &mut [f64]) -> Result<(), LieError> {
         self.alg.check(t)?;
+        self.coords_of_homogeneous(t.degree_part(l), l, out)
+    }
+
+    /// As [`coords_of_degree`](Self::coords_of_degree), for a homogeneous polynomial `x` given
+    /// as dense coefficients over the `m^l` words of length `l`.
+    pub fn coords_of_homogeneous(
+        &self,
+        x: &[f64],
+        l: usize,
+        out: &mut [f64],
+    ) -> Result<(), LieError> {
         let b = self
             .blocks
             .get(l.wrapping_sub(1))
@@ -674,7 +741,13 @@ impl HallProjector {
                 expected: d,
             });
         }
-        let x = t.degree_part(l);
+        if x.len() != self.alg.block(l).len() {
+            return Err(LieError::LengthMismatch {
+                what: format!("homogeneous polynomial of degree {l}"),
+                got: x.len(),
+                expected: self.alg.block(l).len(),
+            });
+        }
         let scale = 1.0 + x.iter().fold(0.0f64, |a, &v| a.max(v.abs()));
         if let Some(lu) = &b.lu {
             let rhs: Vec<f64> = b.pivots.iter().map(|&p| x[p]).collect();

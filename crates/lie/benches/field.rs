@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 //! Evaluating compiled bracket fields: the car's g4 = [g1,[g1,g2]] (target ≥ 1e6 points/s) and a
 //! depth-4 bracket of the sphere-on-sphere system (Eq 5.3). Compared with a hand-written Rust
 //! function for the same g4 (the floor) and with walking the expression tree (what compiling
@@ -34,7 +35,8 @@ fn bench_fields(c: &mut Criterion) {
     g.bench_function(BenchmarkId::new("car_g4", "tape"), |b| {
         b.iter(|| {
             for x in &xs {
-                g4.eval_with(black_box(x), &mut out, &mut scratch).expect("eval");
+                g4.eval_with(black_box(x), &mut out, &mut scratch)
+                    .expect("eval");
             }
             black_box(&out);
         })
@@ -88,7 +90,8 @@ fn bench_fields(c: &mut Criterion) {
         g.bench_function(BenchmarkId::new("sphere_sphere_depth4", label), |b| {
             b.iter(|| {
                 for x in &xs5 {
-                    f.eval_with(black_box(x), &mut out5, &mut scratch).expect("eval");
+                    f.eval_with(black_box(x), &mut out5, &mut scratch)
+                        .expect("eval");
                 }
                 black_box(&out5);
             })

@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 //! Building bracket fields symbolically (differentiate, simplify, compile): all P. Hall basis
 //! elements up to length 4 of the car and of the sphere-on-sphere system, from a cold cache.
 //! Done once per system in practice; compared between the two systems (the sphere's fields are

@@ -209,6 +209,81 @@ impl VectorField for Field {
     }
 }
 
+/// Several fields compiled into one tape (common subexpressions shared across fields), e.g.
+/// the matrix B(x) = [B_1(x) … B_s(x)] of an extended system (Eq 3.5) evaluated in one pass.
+#[derive(Debug, Clone)]
+pub struct FieldSet {
+    dim: usize,
+    count: usize,
+    tape: Tape,
+}
+
+impl FieldSet {
+    /// Compile `fields` (all of the same dimension) together.
+    pub fn new(fields: &[&Field]) -> Result<FieldSet, LieError> {
+        let dim = fields.first().map_or(0, |f| f.dim());
+        let mut comps = Vec::with_capacity(dim * fields.len());
+        for f in fields {
+            if f.dim() != dim {
+                return Err(LieError::Dimension {
+                    what: "fields of a field set".into(),
+                    expected: dim,
+                    found: f.dim(),
+                });
+            }
+            comps.extend_from_slice(f.components());
+        }
+        let params = fields.first().map(|f| f.params.clone()).unwrap_or_default();
+        Ok(FieldSet {
+            dim,
+            count: fields.len(),
+            tape: Tape::compile(&comps, dim, &params),
+        })
+    }
+
+    /// State dimension n.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Number of fields k.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// Evaluate all fields at `x` into `out` (length n·k, column-major: field j occupies
+    /// `out[j*n..(j+1)*n]`, which is nalgebra's `DMatrix` layout for an n×k matrix).
+    pub fn eval_with(
+        &self,
+        x: &[f64],
+        out: &mut [f64],
+        scratch: &mut Vec<f64>,
+    ) -> Result<(), LieError> {
+        if x.len() != self.dim || out.len() != self.dim * self.count {
+            return Err(LieError::Dimension {
+                what: "field set evaluation (point, n·k output)".into(),
+                expected: if x.len() != self.dim {
+                    self.dim
+                } else {
+                    self.dim * self.count
+                },
+                found: if x.len() != self.dim {
+                    x.len()
+                } else {
+                    out.len()
+                },
+            });
+        }
+        self.tape.eval(x, out, scratch);
+        Ok(())
+    }
+}
+
 /// A driftless control system `ẋ = Σ g_i(x) u_i` written in Rust (Eq 3.4). Write the fields
 /// once, generically over [`Scalar`]: `f64` evaluates them, [`Expr`] traces them so that their
 /// brackets are exact. Turn it into a [`crate::system::System`] with

@@ -33,7 +33,7 @@ use serde::Deserialize;
 
 use crate::error::LieError;
 use crate::expr::{parse, Expr};
-use crate::field::{CodeSystem, Field};
+use crate::field::{CodeSystem, Field, FieldSet};
 use crate::hall::Bracket;
 
 /// The built-in systems shipped as TOML (the same files users can copy).
@@ -470,6 +470,17 @@ impl System {
                 Ok(f)
             }
         }
+    }
+
+    /// The fields of several brackets compiled together (one pass evaluates the matrix
+    /// [B_1(x) … B_k(x)] of an extended system, Eq 3.5).
+    pub fn field_set(&self, brackets: &[Bracket]) -> Result<FieldSet, LieError> {
+        let fields = brackets
+            .iter()
+            .map(|b| self.bracket_field(b))
+            .collect::<Result<Vec<_>, _>>()?;
+        let refs: Vec<&Field> = fields.iter().map(|f| f.as_ref()).collect();
+        FieldSet::new(&refs)
     }
 
     /// `[g_{i+1}, g_{j+1}]` (0-based indices).

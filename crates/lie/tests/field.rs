@@ -210,3 +210,28 @@ fn evaluation_checks_lengths() {
     let other = System::builtin("unicycle").unwrap();
     assert!(g1.bracket(other.field(0).unwrap()).is_err());
 }
+
+#[test]
+fn field_set_evaluates_the_extended_matrix() {
+    let car = System::builtin("car").unwrap();
+    let labels = ["g1", "g2", "[g1,g2]", "[g1,[g1,g2]]"];
+    let bs: Vec<Bracket> = labels.iter().map(|l| Bracket::parse(l).unwrap()).collect();
+    let set = car.field_set(&bs).unwrap();
+    assert_eq!((set.dim(), set.len()), (4, 4));
+    let x = [0.3, -0.1, 0.6, 0.25];
+    let mut m = vec![0.0; 16];
+    set.eval_with(&x, &mut m, &mut Vec::new()).unwrap();
+    for (j, b) in bs.iter().enumerate() {
+        let v = eval(&car.bracket_field(b).unwrap(), &x);
+        assert_eq!(&m[4 * j..4 * j + 4], &v[..]);
+    }
+    assert!(set.eval_with(&x, &mut [0.0; 15], &mut Vec::new()).is_err());
+}
+
+#[test]
+fn fields_and_systems_are_send_and_sync() {
+    fn check<T: Send + Sync>() {}
+    check::<Field>();
+    check::<lie::field::FieldSet>();
+    check::<System>();
+}

@@ -175,8 +175,7 @@ pub fn involutive_closure(
     for (idx, e) in basis.elements().iter().enumerate() {
         let f = sys.bracket_field(&e.tree)?;
         let mut v = vec![0.0; n];
-        f.eval_with(at, &mut v, &mut scratch)?;
-        if v.iter().any(|x| !x.is_finite()) {
+        if f.eval_with(at, &mut v, &mut scratch).is_err() || v.iter().any(|x| !x.is_finite()) {
             return Err(LieError::Degenerate(format!(
                 "{} is not finite at {:?} (the chart is singular there)",
                 e.label, at
@@ -300,12 +299,13 @@ pub fn regularity(
     for _ in 0..samples {
         let x = rng.point(region);
         let mut vals = Vec::with_capacity(fields.len());
+        let mut ok = true;
         for f in &fields {
             let mut v = vec![0.0; sys.dim()];
-            f.eval_with(&x, &mut v, &mut scratch)?;
+            ok &= f.eval_with(&x, &mut v, &mut scratch).is_ok();
             vals.push(v);
         }
-        if vals.iter().flatten().any(|v| !v.is_finite()) {
+        if !ok || vals.iter().flatten().any(|v| !v.is_finite()) {
             out.singular += 1;
             continue;
         }

@@ -20,6 +20,18 @@ pub trait VectorField {
     fn eval(&self, x: &[f64], out: &mut [f64]) -> Result<(), LieError>;
 }
 
+/// A field value that is not finite (x outside the field's chart, e.g. tan φ at φ = π/2
+/// overflowing, ln of a negative number) is an error, never an answer.
+fn finite(out: &[f64], x: &[f64]) -> Result<(), LieError> {
+    if out.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(LieError::Degenerate(format!(
+            "field value not finite at {x:?} (outside the chart of its expressions)"
+        )))
+    }
+}
+
 thread_local! {
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
@@ -90,7 +102,7 @@ impl Field {
     }
 
     /// Evaluate with an explicit scratch buffer (reused across calls; never reallocated once
-    /// large enough).
+    /// large enough). A non-finite value is an error ([`LieError::Degenerate`]).
     pub fn eval_with(
         &self,
         x: &[f64],
@@ -99,7 +111,7 @@ impl Field {
     ) -> Result<(), LieError> {
         self.check(x, out)?;
         self.tape.eval(x, out, scratch);
-        Ok(())
+        finite(out, x)
     }
 
     fn check(&self, x: &[f64], out: &[f64]) -> Result<(), LieError> {
@@ -205,7 +217,7 @@ impl VectorField for Field {
             Ok(mut s) => self.tape.eval(x, out, &mut s),
             Err(_) => self.tape.eval(x, out, &mut Vec::new()),
         });
-        Ok(())
+        finite(out, x)
     }
 }
 
@@ -280,7 +292,7 @@ impl FieldSet {
             });
         }
         self.tape.eval(x, out, scratch);
-        Ok(())
+        finite(out, x)
     }
 }
 

@@ -235,3 +235,14 @@ fn fields_and_systems_are_send_and_sync() {
     check::<lie::field::FieldSet>();
     check::<System>();
 }
+
+#[test]
+fn non_finite_values_are_errors() {
+    let text = "state = [\"x\"]\n[[field]]\ncomponents = [\"ln(x)\"]\n";
+    let s = System::from_toml_str(text, "ln").unwrap();
+    let f = s.field(0).unwrap();
+    let mut out = [0.0];
+    assert!(f.eval(&[-1.0], &mut out).is_err());
+    assert!(f.eval_with(&[0.0], &mut out, &mut Vec::new()).is_err());
+    assert!(f.eval(&[2.0], &mut out).is_ok());
+}

@@ -582,6 +582,24 @@ impl Pfaffian {
         Ok(fields)
     }
 
+    /// The driftless system whose fields are [`Pfaffian::annihilators`] at `at` (§3.3 steps
+    /// 1–2: from the velocity constraints to the control fields).
+    pub fn to_system(&self, name: &str, at: &[f64]) -> Result<System, LieError> {
+        let fields = self.annihilators(at)?;
+        let params: Vec<(String, f64)> = self
+            .param_names
+            .iter()
+            .cloned()
+            .zip(self.param_values.iter().copied())
+            .collect();
+        System::from_fields(
+            name,
+            &self.state,
+            &params,
+            fields.iter().map(|f| f.components().to_vec()).collect(),
+        )
+    }
+
     /// The Frobenius test for the whole system: the distribution annihilated by the forms is
     /// involutive iff every ω_i·[X_a, X_b] vanishes for its annihilating fields X (checked
     /// symbolically, then numerically at `samples` points in `region`).

@@ -367,6 +367,64 @@ impl System {
         })
     }
 
+    /// A system from symbolic fields built in code (e.g. with [`Expr`] arithmetic or by
+    /// [`crate::distribution::Pfaffian::annihilators`]). Every field must have one component per
+    /// state variable and use only parameters `0..param_names.len()`.
+    pub fn from_fields(
+        name: &str,
+        state: &[String],
+        params: &[(String, f64)],
+        fields: Vec<Vec<Expr>>,
+    ) -> Result<System, LieError> {
+        let n = state.len();
+        if n == 0 || fields.is_empty() {
+            return Err(LieError::System(format!(
+                "system {name} needs at least one state variable and one field"
+            )));
+        }
+        let param_values: Vec<f64> = params.iter().map(|p| p.1).collect();
+        if param_values.iter().any(|v| !v.is_finite()) {
+            return Err(LieError::System(format!(
+                "system {name}: a parameter value is not finite"
+            )));
+        }
+        let mut out = Vec::with_capacity(fields.len());
+        for (i, comps) in fields.into_iter().enumerate() {
+            if comps.len() != n {
+                return Err(LieError::Dimension {
+                    what: format!("field g{} of system {name}", i + 1),
+                    expected: n,
+                    found: comps.len(),
+                });
+            }
+            if comps.iter().any(|c| {
+                let (v, p) = max_index(c);
+                c.has_non_finite()
+                    || v.is_some_and(|v| v >= n)
+                    || p.is_some_and(|p| p >= params.len())
+            }) {
+                return Err(LieError::InvalidField {
+                    field: format!("g{}", i + 1),
+                    message: "uses an undeclared variable or parameter, or a non-finite constant"
+                        .into(),
+                });
+            }
+            out.push(Arc::new(Field::new(comps, param_values.clone())));
+        }
+        Ok(System {
+            name: name.to_string(),
+            description: String::new(),
+            state: state.to_vec(),
+            param_names: params.iter().map(|p| p.0.clone()).collect(),
+            param_values,
+            field_names: (1..=out.len()).map(|i| format!("g{i}")).collect(),
+            fields: out,
+            depth: 3,
+            at: vec![0.0; n],
+            cache: Mutex::new(HashMap::new()),
+        })
+    }
+
     /// The same system with parameter `name` set to `value` (fields recompiled).
     pub fn with_param(&self, name: &str, value: f64) -> Result<System, LieError> {
         let Some(k) = self.param_names.iter().position(|p| p == name) else {
@@ -573,4 +631,21 @@ fn chained_toml(order: usize) -> String {
         g1.join(", "),
         g2.join(", ")
     )
+}
+
+/// The largest state-variable and parameter indices used in `e` (`None` where unused).
+fn max_index(e: &Expr) -> (Option<usize>, Option<usize>) {
+    fn walk(e: &Expr, v: &mut Option<usize>, p: &mut Option<usize>) {
+        match e {
+            Expr::Num(_) => {}
+            Expr::Var(i) => *v = Some(v.map_or(*i, |m| m.max(*i))),
+            Expr::Par(i) => *p = Some(p.map_or(*i, |m| m.max(*i))),
+            Expr::Add(ts) | Expr::Mul(ts) => ts.iter().for_each(|t| walk(t, v, p)),
+            Expr::Pow(b, _) => walk(b, v, p),
+            Expr::Fun(_, a) => walk(a, v, p),
+        }
+    }
+    let (mut v, mut p) = (None, None);
+    walk(e, &mut v, &mut p);
+    (v, p)
 }

@@ -367,3 +367,26 @@ fn holonomic_constraints_pass() {
     assert!(!p.integrable_each(&region, 50).unwrap()[0].integrable);
     assert!(!p.frobenius(&[0.0; 3], &region, 50).unwrap().integrable);
 }
+
+/// §3.3 steps 1–4 end to end: the car's constraints → annihilating fields → a system whose
+/// closure spans R^4.
+#[test]
+fn constraints_to_controllable_system() {
+    let p = car_constraints();
+    let sys = p.to_system("car-from-constraints", &[0.0; 4]).unwrap();
+    assert_eq!(sys.num_fields(), 2);
+    let c = involutive_closure(&sys, 3, &[0.1, 0.2, 0.3, 0.4], DEFAULT_REL_TOL).unwrap();
+    assert!(c.controllable(), "{:?}", c.kept_labels());
+    // from_fields checks its input
+    let bad = System::from_fields("bad", &["x".to_string()], &[], vec![vec![Expr::var(1)]]);
+    assert!(bad.is_err());
+    let bad = System::from_fields("bad", &["x".to_string()], &[], vec![vec![Expr::par(0)]]);
+    assert!(bad.is_err());
+    let ok = System::from_fields(
+        "ok",
+        &["x".to_string()],
+        &[("k".into(), 2.0)],
+        vec![vec![Expr::par(0)]],
+    );
+    assert!(ok.is_ok());
+}

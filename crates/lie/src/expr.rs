@@ -469,7 +469,7 @@ impl Expr {
             }
             Expr::Pow(b, n) => Expr::product(vec![
                 Expr::Num(f64::from(*n)),
-                (**b).clone().powi(n - 1),
+                (**b).clone().powi(n.saturating_sub(1)),
                 b.diff(i),
             ]),
             Expr::Fun(f, a) => {
@@ -1336,7 +1336,7 @@ impl Compiler<'_> {
                 let b = self.compile(b);
                 if *n < 0 {
                     let one = self.push(Op::Const(1.0));
-                    let p = self.powi(b, -n);
+                    let p = self.powi(b, n.saturating_neg());
                     self.push(Op::Div(one, p))
                 } else {
                     self.powi(b, *n)
@@ -1355,7 +1355,7 @@ impl Compiler<'_> {
                         other => (other, 1),
                     };
                     let s = self.compile(b);
-                    let p = self.powi(s, n.abs());
+                    let p = self.powi(s, n.saturating_abs());
                     let slot = if n > 0 { &mut num } else { &mut den };
                     *slot = Some(match *slot {
                         None => p,

@@ -1,1 +1,12 @@
-//! The `screw` crate (see docs/architecture.md).
+//! The `screw` crate: rigid motions and screw-theory kinematics (see docs/architecture/screw.md).
+//!
+//! Conventions ([MLS94] throughout): a twist is ξ = (v, ω) ∈ R⁶ with the linear part first, a
+//! wrench is F = (f, τ) with the force first; g_ab maps coordinates in frame b to frame a;
+//! the adjoint maps body twists to spatial twists, V^s = Ad_g V^b. Lengths of the dissertation's
+//! PUMA model are inches, URDF robots are metres; angles are radians.
+
+pub mod error;
+pub mod se3;
+
+pub use error::{Result, ScrewError};
+pub use se3::*;

@@ -6,7 +6,11 @@
 //! PUMA model are inches, URDF robots are metres; angles are radians.
 
 pub mod error;
+pub mod paden_kahan;
+pub mod poe;
+pub mod puma;
 pub mod se3;
 
 pub use error::{Result, ScrewError};
+pub use poe::{manipulability, Chain, ChainData, Joint, JointKind, Manipulability, Rigid};
 pub use se3::*;

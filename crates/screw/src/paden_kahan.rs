@@ -1,0 +1,357 @@
+//! The Paden–Kahan subproblems ([Pad85]; [MLS94] §3.3.2; [D] §3.6.2, §5.11) as general
+//! functions on zero-pitch (revolute) twists, returning all solutions and naming the degenerate
+//! cases.
+//!
+//! 1. Rotation about one axis: find θ with e^{ξ̂θ} p = q.
+//! 2. Rotation about two intersecting axes: find (θ₁, θ₂) with e^{ξ̂₁θ₁} e^{ξ̂₂θ₂} p = q.
+//! 3. Rotation to a distance: find θ with ‖e^{ξ̂θ} p − q‖ = δ.
+//!
+//! `tol` is an absolute length: data that miss consistency by less than `tol` are treated as
+//! consistent (a tangency within `tol` becomes a double root). Angles are returned in (−π, π].
+
+use crate::error::{Result, ScrewError};
+use crate::se3::Twist;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+/// A default tolerance (inches or metres alike): 1e-9.
+pub const PK_TOL: f64 = 1e-9;
+
+/// Wrap an angle into (−π, π].
+#[inline]
+pub fn wrap_angle(t: f64) -> f64 {
+    let mut x = t % (2.0 * PI);
+    if x <= -PI {
+        x += 2.0 * PI;
+    } else if x > PI {
+        x -= 2.0 * PI;
+    }
+    x
+}
+
+/// Why a subproblem has no solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Miss {
+    /// Subproblem 1: p and q are not in the same plane normal to the axis; ωᵀ(p − q) = `by`.
+    OffPlane {
+        /// Distance between the two planes.
+        by: f64,
+    },
+    /// Subproblems 1 and 2: p and q are at different distances from the axis (1) or from the
+    /// intersection point (2); difference `by`.
+    RadiusMismatch {
+        /// Difference of the two radii.
+        by: f64,
+    },
+    /// Subproblem 2: the circles of p about ξ₂ and of q about ξ₁ do not meet (γ² < 0); `by`
+    /// is √(−γ²)·|ω₁ × ω₂|, the length by which they miss.
+    CirclesDoNotMeet {
+        /// How far apart the circles are.
+        by: f64,
+    },
+    /// Subproblem 3: δ is outside the distances [`min`, `max`] that rotating p can give;
+    /// `by` > 0 is how far outside.
+    DistanceOutOfRange {
+        /// Smallest reachable distance.
+        min: f64,
+        /// Largest reachable distance.
+        max: f64,
+        /// How far δ is outside [min, max].
+        by: f64,
+    },
+}
+
+/// The solutions of subproblem 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sp1 {
+    /// One angle.
+    One(f64),
+    /// p is on the axis and equals q: every θ is a solution.
+    Infinite,
+    /// No solution.
+    None(Miss),
+}
+
+/// The solutions of subproblem 2, as (θ₁, θ₂) pairs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sp2 {
+    /// One or two pairs (`n` of `sols` are valid; one when the circles touch).
+    Pairs {
+        /// Number of valid pairs (1 or 2).
+        n: usize,
+        /// The pairs (θ₁, θ₂).
+        sols: [(f64, f64); 2],
+    },
+    /// q (hence the intermediate point c) is on axis 1: θ₂ is fixed, θ₁ is free.
+    Theta1Free {
+        /// The determined θ₂.
+        theta2: f64,
+    },
+    /// p is on axis 2: θ₂ is free, θ₁ is fixed.
+    Theta2Free {
+        /// The determined θ₁.
+        theta1: f64,
+    },
+    /// p = q = the intersection point: both angles free.
+    BothFree,
+    /// No solution.
+    None(Miss),
+}
+
+/// The solutions of subproblem 3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sp3 {
+    /// Two angles.
+    Two(f64, f64),
+    /// One angle (δ is the smallest or largest reachable distance).
+    One(f64),
+    /// p is on the axis (or q's projection is): the distance does not depend on θ, and it
+    /// equals δ.
+    Infinite,
+    /// No solution.
+    None(Miss),
+}
+
+/// Unit axis and a point on it of a zero-pitch unit twist, or an error.
+fn axis_of(xi: &Twist, problem: u8) -> Result<(Vector3<f64>, Vector3<f64>)> {
+    let w = xi.w;
+    let n = w.norm();
+    if !n.is_finite() || (n - 1.0).abs() > 1e-9 {
+        return Err(ScrewError::Subproblem {
+            problem,
+            what: format!("the twist must be a unit rotation (|ω| = 1), |ω| = {n}"),
+        });
+    }
+    let pitch = w.dot(&xi.v);
+    if pitch.abs() > 1e-9 * (1.0 + xi.v.norm()) {
+        return Err(ScrewError::Subproblem {
+            problem,
+            what: format!("the twist must have zero pitch (ωᵀv = 0), ωᵀv = {pitch}"),
+        });
+    }
+    // point on the axis: ω × v (for ξ = (−ω × q, ω), ω × v = q − ω ωᵀ q)
+    Ok((w, w.cross(&xi.v)))
+}
+
+fn check_points(pts: &[&Vector3<f64>], problem: u8) -> Result<()> {
+    if pts.iter().any(|p| p.iter().any(|x| !x.is_finite())) {
+        return Err(ScrewError::Subproblem {
+            problem,
+            what: "points must be finite".into(),
+        });
+    }
+    Ok(())
+}
+
+/// Subproblem 1 on an axis given by unit ω and a point r (no checks).
+#[inline]
+pub fn subproblem1_axis(
+    w: &Vector3<f64>,
+    r: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    tol: f64,
+) -> Sp1 {
+    let u = p - r;
+    let v = q - r;
+    let wu = w.dot(&u);
+    let wv = w.dot(&v);
+    if (wu - wv).abs() > tol {
+        return Sp1::None(Miss::OffPlane { by: wu - wv });
+    }
+    let up = u - w * wu;
+    let vp = v - w * wv;
+    let nu = up.norm();
+    let nv = vp.norm();
+    if (nu - nv).abs() > tol {
+        return Sp1::None(Miss::RadiusMismatch { by: nu - nv });
+    }
+    if nu <= tol {
+        return Sp1::Infinite;
+    }
+    Sp1::One(w.dot(&up.cross(&vp)).atan2(up.dot(&vp)))
+}
+
+/// Subproblem 1 ([MLS94] §3.3.2; Eq 5.13): θ with e^{ξ̂θ} p = q, by
+/// θ = atan2(ωᵀ(u′ × v′), u′ᵀv′) with u′, v′ the projections of p − r, q − r on the plane
+/// normal to ω. Needs ωᵀu = ωᵀv and |u′| = |v′| (within `tol`), else [`Sp1::None`] says which
+/// fails and by how much. Errors if ξ is not a unit zero-pitch twist or a point is not finite.
+pub fn subproblem1(xi: &Twist, p: &Vector3<f64>, q: &Vector3<f64>, tol: f64) -> Result<Sp1> {
+    let (w, r) = axis_of(xi, 1)?;
+    check_points(&[p, q], 1)?;
+    Ok(subproblem1_axis(&w, &r, p, q, tol))
+}
+
+/// Subproblem 2 on two axes given by unit ω₁, ω₂ through the common point r (no checks on the
+/// axes; they must not be parallel).
+pub fn subproblem2_axes(
+    w1: &Vector3<f64>,
+    w2: &Vector3<f64>,
+    r: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    tol: f64,
+) -> Sp2 {
+    let u = p - r;
+    let v = q - r;
+    let nu = u.norm();
+    let nv = v.norm();
+    if (nu - nv).abs() > tol {
+        return Sp2::None(Miss::RadiusMismatch { by: nu - nv });
+    }
+    if nu <= tol {
+        return Sp2::BothFree;
+    }
+    let a = w1.dot(w2);
+    let den = a * a - 1.0;
+    let w2u = w2.dot(&u);
+    let w1v = w1.dot(&v);
+    let alpha = (a * w2u - w1v) / den;
+    let beta = (a * w1v - w2u) / den;
+    let x = w1.cross(w2);
+    let x2 = x.norm_squared();
+    let g2 = (nu * nu - alpha * alpha - beta * beta - 2.0 * alpha * beta * a) / x2;
+    // γ² within rounding of zero (16ε|u|²/|ω₁×ω₂|²) is a tangency: one pair, not two pairs
+    // √(rounding) apart
+    let gamma = if g2 > 16.0 * f64::EPSILON * nu * nu / x2 {
+        g2.sqrt()
+    } else if g2 >= 0.0 {
+        0.0
+    } else {
+        let by = (-g2).sqrt() * x2.sqrt();
+        if by > tol {
+            return Sp2::None(Miss::CirclesDoNotMeet { by });
+        }
+        0.0
+    };
+    let base = w1 * alpha + w2 * beta;
+    let n = if gamma == 0.0 { 1 } else { 2 };
+    let mut sols = [(0.0, 0.0); 2];
+    for (k, sol) in sols.iter_mut().enumerate().take(n) {
+        let sign = if k == 0 { 1.0 } else { -1.0 };
+        let c = base + x * (sign * gamma) + r;
+        // e^{ξ̂₂θ₂} p = c, then e^{ξ̂₁θ₁} c = q
+        let t2 = subproblem1_axis(w2, r, p, &c, tol.max(1e-12 * nu));
+        let t1 = subproblem1_axis(w1, r, &c, q, tol.max(1e-12 * nu));
+        match (t1, t2) {
+            (Sp1::One(a1), Sp1::One(a2)) => *sol = (a1, a2),
+            (Sp1::Infinite, Sp1::One(a2)) => return Sp2::Theta1Free { theta2: a2 },
+            (Sp1::One(a1), Sp1::Infinite) => return Sp2::Theta2Free { theta1: a1 },
+            (Sp1::Infinite, Sp1::Infinite) => return Sp2::BothFree,
+            (Sp1::None(m), _) | (_, Sp1::None(m)) => return Sp2::None(m),
+        }
+    }
+    Sp2::Pairs { n, sols }
+}
+
+/// Subproblem 2 ([MLS94] §3.3.2; §5.11): (θ₁, θ₂) with e^{ξ̂₁θ₁} e^{ξ̂₂θ₂} p = q for two
+/// zero-pitch twists whose axes meet at a point r. The intermediate point is
+/// c = r + αω₁ + βω₂ ± γ(ω₁ × ω₂) with α = ((ω₁ᵀω₂)ω₂ᵀu − ω₁ᵀv)/((ω₁ᵀω₂)² − 1),
+/// β = ((ω₁ᵀω₂)ω₁ᵀv − ω₂ᵀu)/((ω₁ᵀω₂)² − 1), γ² = (|u|² − α² − β² − 2αβω₁ᵀω₂)/|ω₁ × ω₂|²,
+/// u = p − r, v = q − r; then θ₂ and θ₁ come from subproblem 1. Up to two pairs.
+/// Errors if a twist is not a unit zero-pitch rotation, the axes are parallel, or they do not
+/// intersect (within `tol`).
+pub fn subproblem2(
+    xi1: &Twist,
+    xi2: &Twist,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    tol: f64,
+) -> Result<Sp2> {
+    let (w1, r1) = axis_of(xi1, 2)?;
+    let (w2, r2) = axis_of(xi2, 2)?;
+    check_points(&[p, q], 2)?;
+    let x = w1.cross(&w2);
+    let xn = x.norm();
+    if xn < 1e-12 {
+        return Err(ScrewError::Subproblem {
+            problem: 2,
+            what: "the two axes are parallel (ω₁ × ω₂ = 0); subproblem 2 needs intersecting axes"
+                .into(),
+        });
+    }
+    // closest points r1 + s ω1, r2 + t ω2
+    let d = r2 - r1;
+    let dist = d.dot(&x).abs() / xn;
+    if dist > tol {
+        return Err(ScrewError::Subproblem {
+            problem: 2,
+            what: format!("the two axes do not intersect (they pass {dist:.3e} apart)"),
+        });
+    }
+    let a = w1.dot(&w2);
+    let den = 1.0 - a * a;
+    let s = (d.dot(&w1) - a * d.dot(&w2)) / den;
+    let r = r1 + w1 * s;
+    Ok(subproblem2_axes(&w1, &w2, &r, p, q, tol))
+}
+
+/// Subproblem 3 on an axis given by unit ω and a point r (no checks).
+pub fn subproblem3_axis(
+    w: &Vector3<f64>,
+    r: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    delta: f64,
+    tol: f64,
+) -> Sp3 {
+    let u = p - r;
+    let v = q - r;
+    let up = u - w * w.dot(&u);
+    let vp = v - w * w.dot(&v);
+    let h = w.dot(&(p - q));
+    let nu = up.norm();
+    let nv = vp.norm();
+    let dmin = ((nu - nv).powi(2) + h * h).sqrt();
+    let dmax = ((nu + nv).powi(2) + h * h).sqrt();
+    if delta < dmin - tol {
+        return Sp3::None(Miss::DistanceOutOfRange {
+            min: dmin,
+            max: dmax,
+            by: dmin - delta,
+        });
+    }
+    if delta > dmax + tol {
+        return Sp3::None(Miss::DistanceOutOfRange {
+            min: dmin,
+            max: dmax,
+            by: delta - dmax,
+        });
+    }
+    if nu <= tol || nv <= tol {
+        // the distance is constant (= dmin = dmax within tol) and equals δ
+        return Sp3::Infinite;
+    }
+    let dp2 = delta * delta - h * h;
+    let theta0 = w.dot(&up.cross(&vp)).atan2(up.dot(&vp));
+    let cphi = ((nu * nu + nv * nv - dp2) / (2.0 * nu * nv)).clamp(-1.0, 1.0);
+    let phi = cphi.acos();
+    if phi == 0.0 || phi == PI {
+        Sp3::One(wrap_angle(theta0 + phi))
+    } else {
+        Sp3::Two(wrap_angle(theta0 - phi), wrap_angle(theta0 + phi))
+    }
+}
+
+/// Subproblem 3 ([MLS94] §3.3.2; Eq 5.10, 5.12): θ with ‖e^{ξ̂θ} p − q‖ = δ, by
+/// θ = θ₀ ± acos((|u′|² + |v′|² − δ′²)/(2|u′||v′|)), θ₀ = atan2(ωᵀ(u′ × v′), u′ᵀv′),
+/// δ′² = δ² − |ωᵀ(p − q)|². Up to two solutions; [`Sp3::None`] gives the reachable range of
+/// distances when δ is outside it. Errors if ξ is not a unit zero-pitch twist, a point is not
+/// finite or δ is negative.
+pub fn subproblem3(
+    xi: &Twist,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    delta: f64,
+    tol: f64,
+) -> Result<Sp3> {
+    let (w, r) = axis_of(xi, 3)?;
+    check_points(&[p, q], 3)?;
+    if !(delta >= 0.0) || !delta.is_finite() {
+        return Err(ScrewError::Subproblem {
+            problem: 3,
+            what: format!("δ must be a finite distance ≥ 0, got {delta}"),
+        });
+    }
+    Ok(subproblem3_axis(&w, &r, p, q, delta, tol))
+}

@@ -5,11 +5,13 @@
 //! the adjoint maps body twists to spatial twists, V^s = Ad_g V^b. Lengths of the dissertation's
 //! PUMA model are inches, URDF robots are metres; angles are radians.
 
+pub mod drive;
 pub mod error;
 pub mod paden_kahan;
 pub mod poe;
 pub mod puma;
 pub mod se3;
+pub mod urdf;
 
 pub use error::{Result, ScrewError};
 pub use poe::{manipulability, Chain, ChainData, Joint, JointKind, Manipulability, Rigid};

@@ -22,12 +22,18 @@ struct Cli {
 enum Command {
     /// Run the default suite and write the report (the README's main command).
     Run(cmd::run::Args),
+    /// Forward kinematics: the tool pose of a robot at given joints.
+    Fk(cmd::fk::Args),
+    /// Inverse kinematics: all joint solutions of a pose (analytic for the PUMA 560).
+    Ik(cmd::ik::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),
+        Command::Fk(args) => cmd::fk::run(&args),
+        Command::Ik(args) => cmd::ik::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

@@ -10,6 +10,7 @@ pub mod error;
 pub mod paden_kahan;
 pub mod poe;
 pub mod puma;
+pub mod robot;
 pub mod se3;
 pub mod urdf;
 

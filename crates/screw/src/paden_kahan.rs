@@ -347,7 +347,7 @@ pub fn subproblem3(
 ) -> Result<Sp3> {
     let (w, r) = axis_of(xi, 3)?;
     check_points(&[p, q], 3)?;
-    if !(delta >= 0.0) || !delta.is_finite() {
+    if delta.is_nan() || delta < 0.0 || !delta.is_finite() {
         return Err(ScrewError::Subproblem {
             problem: 3,
             what: format!("δ must be a finite distance ≥ 0, got {delta}"),

@@ -395,6 +395,6 @@ pub fn manipulability(j: &Matrix6xX<f64>, threshold: f64) -> Manipulability {
         yoshikawa: prod,
         sigma_min: smin,
         sigma_max: smax,
-        singular: !(smin >= threshold),
+        singular: smin.is_nan() || smin < threshold,
     }
 }

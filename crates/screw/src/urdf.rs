@@ -111,7 +111,7 @@ pub fn chain_from_urdf_str(text: &str) -> Result<Chain> {
         let axis = Vector3::new(j.axis.xyz.0[0], j.axis.xyz.0[1], j.axis.xyz.0[2]);
         let axis_unit = || -> Result<Vector3<f64>> {
             let n = axis.norm();
-            if !(n > 1e-12) || !n.is_finite() {
+            if n.is_nan() || n <= 1e-12 || !n.is_finite() {
                 return Err(ScrewError::Urdf(format!(
                     "joint '{}' has a zero or non-finite axis",
                     j.name

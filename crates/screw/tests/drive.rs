@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! Wrist coupling (§5.1.1), encoder counts, and the command reduction of §6.4.3.
 
 use screw::drive::*;

@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! Paden–Kahan subproblems 1–3 ([MLS94] §3.3.2): every returned solution satisfies its
 //! equation, the generating angles are among the solutions, and the degenerate and empty cases
 //! are named.

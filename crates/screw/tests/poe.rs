@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! POE chains (Eq 3.12): Jacobian columns against finite differences of FK, spatial vs body
 //! Jacobians, prismatic joints, manipulability and the singularity flag, bad input.
 

@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! PUMA 560 model and analytic IK (§5.11): FK∘IK = id on 10,000 random poses, the generating
 //! joints are among the solutions, reference poses, branch rules, limits, unreachable poses,
 //! and the circle of Fig 5.23.

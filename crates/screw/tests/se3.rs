@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! Tests of so(3)/se(3): exp∘log = id (including near θ = 0 and θ = π), Ad of a product,
 //! Ad⁻¹, hat/vee, velocities against finite differences, and bad input.
 

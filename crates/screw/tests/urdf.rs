@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! URDF chains: the PUMA URDF (metres) gives the built-in model's FK (inches × 0.0254); files
 //! that are not chains are errors that say why; the DLS IK converges, respects limits, and
 //! reports a stop reason when the pose is out of reach.

@@ -1,5 +1,7 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(&Args)`.
 
+pub mod fk;
+pub mod ik;
 pub mod run;
 
 use crate::error::CliError;

@@ -17,9 +17,15 @@ use std::f64::consts::PI;
 /// A default tolerance (inches or metres alike): 1e-9.
 pub const PK_TOL: f64 = 1e-9;
 
-/// Wrap an angle into (−π, π].
+/// Wrap an angle into (−π, π] (no division for |t| ≤ 3π).
 #[inline]
 pub fn wrap_angle(t: f64) -> f64 {
+    if t > -PI && t <= PI {
+        return t;
+    }
+    if t > -3.0 * PI && t <= 3.0 * PI {
+        return if t > PI { t - 2.0 * PI } else { t + 2.0 * PI };
+    }
     let mut x = t % (2.0 * PI);
     if x <= -PI {
         x += 2.0 * PI;
@@ -27,6 +33,64 @@ pub fn wrap_angle(t: f64) -> f64 {
         x -= 2.0 * PI;
     }
     x
+}
+
+/// An angle with its cosine and sine as the subproblem found them (θ = atan2(s, c)), so that
+/// callers can build e^{ξ̂θ} without calling sin and cos again.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Angle {
+    /// θ in (−π, π].
+    pub theta: f64,
+    /// cos θ.
+    pub c: f64,
+    /// sin θ.
+    pub s: f64,
+}
+
+impl Angle {
+    /// From θ (one sin_cos).
+    #[inline]
+    pub fn new(theta: f64) -> Angle {
+        let (s, c) = theta.sin_cos();
+        Angle { theta, c, s }
+    }
+}
+
+/// Subproblem 1 with the cosine and sine of the answer (see [`subproblem1_axis`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sp1Cs {
+    /// One angle.
+    One(Angle),
+    /// p on the axis and equal to q.
+    Infinite,
+    /// No solution.
+    None(Miss),
+}
+
+/// Subproblem 2 with the cosines and sines of the answers (see [`subproblem2_axes`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sp2Cs {
+    /// One or two pairs.
+    Pairs {
+        /// Number of valid pairs.
+        n: usize,
+        /// The pairs (θ₁, θ₂).
+        sols: [(Angle, Angle); 2],
+    },
+    /// θ₁ free.
+    Theta1Free {
+        /// θ₂.
+        theta2: Angle,
+    },
+    /// θ₂ free.
+    Theta2Free {
+        /// θ₁.
+        theta1: Angle,
+    },
+    /// Both free.
+    BothFree,
+    /// No solution.
+    None(Miss),
 }
 
 /// Why a subproblem has no solution.
@@ -143,6 +207,46 @@ fn check_points(pts: &[&Vector3<f64>], problem: u8) -> Result<()> {
     Ok(())
 }
 
+/// Subproblem 1 on an axis given by unit ω and a point r (no checks), with cos θ and sin θ.
+#[inline]
+pub fn subproblem1_cs(
+    w: &Vector3<f64>,
+    r: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    tol: f64,
+) -> Sp1Cs {
+    let u = p - r;
+    let v = q - r;
+    let wu = w.dot(&u);
+    let wv = w.dot(&v);
+    if (wu - wv).abs() > tol {
+        return Sp1Cs::None(Miss::OffPlane { by: wu - wv });
+    }
+    let up = u - w * wu;
+    let vp = v - w * wv;
+    let nu2 = up.norm_squared();
+    let nv2 = vp.norm_squared();
+    let (nu, nv) = (nu2.sqrt(), nv2.sqrt());
+    if (nu - nv).abs() > tol {
+        return Sp1Cs::None(Miss::RadiusMismatch { by: nu - nv });
+    }
+    if nu <= tol {
+        return Sp1Cs::Infinite;
+    }
+    let y = w.dot(&up.cross(&vp));
+    let x = up.dot(&vp);
+    let h = (x * x + y * y).sqrt();
+    if h == 0.0 {
+        return Sp1Cs::Infinite;
+    }
+    Sp1Cs::One(Angle {
+        theta: y.atan2(x),
+        c: x / h,
+        s: y / h,
+    })
+}
+
 /// Subproblem 1 on an axis given by unit ω and a point r (no checks).
 #[inline]
 pub fn subproblem1_axis(
@@ -152,24 +256,11 @@ pub fn subproblem1_axis(
     q: &Vector3<f64>,
     tol: f64,
 ) -> Sp1 {
-    let u = p - r;
-    let v = q - r;
-    let wu = w.dot(&u);
-    let wv = w.dot(&v);
-    if (wu - wv).abs() > tol {
-        return Sp1::None(Miss::OffPlane { by: wu - wv });
+    match subproblem1_cs(w, r, p, q, tol) {
+        Sp1Cs::One(a) => Sp1::One(a.theta),
+        Sp1Cs::Infinite => Sp1::Infinite,
+        Sp1Cs::None(m) => Sp1::None(m),
     }
-    let up = u - w * wu;
-    let vp = v - w * wv;
-    let nu = up.norm();
-    let nv = vp.norm();
-    if (nu - nv).abs() > tol {
-        return Sp1::None(Miss::RadiusMismatch { by: nu - nv });
-    }
-    if nu <= tol {
-        return Sp1::Infinite;
-    }
-    Sp1::One(w.dot(&up.cross(&vp)).atan2(up.dot(&vp)))
 }
 
 /// Subproblem 1 ([MLS94] §3.3.2; Eq 5.13): θ with e^{ξ̂θ} p = q, by
@@ -183,24 +274,24 @@ pub fn subproblem1(xi: &Twist, p: &Vector3<f64>, q: &Vector3<f64>, tol: f64) -> 
 }
 
 /// Subproblem 2 on two axes given by unit ω₁, ω₂ through the common point r (no checks on the
-/// axes; they must not be parallel).
-pub fn subproblem2_axes(
+/// axes; they must not be parallel), with the cosines and sines of the answers.
+pub fn subproblem2_cs(
     w1: &Vector3<f64>,
     w2: &Vector3<f64>,
     r: &Vector3<f64>,
     p: &Vector3<f64>,
     q: &Vector3<f64>,
     tol: f64,
-) -> Sp2 {
+) -> Sp2Cs {
     let u = p - r;
     let v = q - r;
     let nu = u.norm();
     let nv = v.norm();
     if (nu - nv).abs() > tol {
-        return Sp2::None(Miss::RadiusMismatch { by: nu - nv });
+        return Sp2Cs::None(Miss::RadiusMismatch { by: nu - nv });
     }
     if nu <= tol {
-        return Sp2::BothFree;
+        return Sp2Cs::BothFree;
     }
     let a = w1.dot(w2);
     let den = a * a - 1.0;
@@ -211,37 +302,71 @@ pub fn subproblem2_axes(
     let x = w1.cross(w2);
     let x2 = x.norm_squared();
     let g2 = (nu * nu - alpha * alpha - beta * beta - 2.0 * alpha * beta * a) / x2;
-    // γ² within rounding of zero (16ε|u|²/|ω₁×ω₂|²) is a tangency: one pair, not two pairs
-    // √(rounding) apart
-    let gamma = if g2 > 16.0 * f64::EPSILON * nu * nu / x2 {
+    // γ² within rounding of zero (|γ²| ≤ max(tol², 64ε|u|²)/|ω₁×ω₂|²) is a tangency: one pair.
+    // (Rounding puts γ² off by ~ε|u|², i.e. γ off by ~√ε|u|; a tangency missed by that much
+    // moves the answer by only ~ε|u|.)
+    let g2_tol = (tol * tol).max(64.0 * f64::EPSILON * nu * nu) / x2;
+    let gamma = if g2 > g2_tol {
         g2.sqrt()
-    } else if g2 >= 0.0 {
+    } else if g2 >= -g2_tol {
         0.0
     } else {
-        let by = (-g2).sqrt() * x2.sqrt();
-        if by > tol {
-            return Sp2::None(Miss::CirclesDoNotMeet { by });
-        }
-        0.0
+        return Sp2Cs::None(Miss::CirclesDoNotMeet {
+            by: (-g2).sqrt() * x2.sqrt(),
+        });
     };
     let base = w1 * alpha + w2 * beta;
     let n = if gamma == 0.0 { 1 } else { 2 };
-    let mut sols = [(0.0, 0.0); 2];
+    let zero = Angle {
+        theta: 0.0,
+        c: 1.0,
+        s: 0.0,
+    };
+    let mut sols = [(zero, zero); 2];
     for (k, sol) in sols.iter_mut().enumerate().take(n) {
         let sign = if k == 0 { 1.0 } else { -1.0 };
         let c = base + x * (sign * gamma) + r;
         // e^{ξ̂₂θ₂} p = c, then e^{ξ̂₁θ₁} c = q
-        let t2 = subproblem1_axis(w2, r, p, &c, tol.max(1e-12 * nu));
-        let t1 = subproblem1_axis(w1, r, &c, q, tol.max(1e-12 * nu));
+        let t2 = subproblem1_cs(w2, r, p, &c, tol.max(1e-12 * nu));
+        let t1 = subproblem1_cs(w1, r, &c, q, tol.max(1e-12 * nu));
         match (t1, t2) {
-            (Sp1::One(a1), Sp1::One(a2)) => *sol = (a1, a2),
-            (Sp1::Infinite, Sp1::One(a2)) => return Sp2::Theta1Free { theta2: a2 },
-            (Sp1::One(a1), Sp1::Infinite) => return Sp2::Theta2Free { theta1: a1 },
-            (Sp1::Infinite, Sp1::Infinite) => return Sp2::BothFree,
-            (Sp1::None(m), _) | (_, Sp1::None(m)) => return Sp2::None(m),
+            (Sp1Cs::One(a1), Sp1Cs::One(a2)) => *sol = (a1, a2),
+            (Sp1Cs::Infinite, Sp1Cs::One(a2)) => return Sp2Cs::Theta1Free { theta2: a2 },
+            (Sp1Cs::One(a1), Sp1Cs::Infinite) => return Sp2Cs::Theta2Free { theta1: a1 },
+            (Sp1Cs::Infinite, Sp1Cs::Infinite) => return Sp2Cs::BothFree,
+            (Sp1Cs::None(m), _) | (_, Sp1Cs::None(m)) => return Sp2Cs::None(m),
         }
     }
-    Sp2::Pairs { n, sols }
+    Sp2Cs::Pairs { n, sols }
+}
+
+/// Subproblem 2 on two axes given by unit ω₁, ω₂ through the common point r (no checks on the
+/// axes; they must not be parallel).
+pub fn subproblem2_axes(
+    w1: &Vector3<f64>,
+    w2: &Vector3<f64>,
+    r: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    tol: f64,
+) -> Sp2 {
+    match subproblem2_cs(w1, w2, r, p, q, tol) {
+        Sp2Cs::Pairs { n, sols } => Sp2::Pairs {
+            n,
+            sols: [
+                (sols[0].0.theta, sols[0].1.theta),
+                (sols[1].0.theta, sols[1].1.theta),
+            ],
+        },
+        Sp2Cs::Theta1Free { theta2 } => Sp2::Theta1Free {
+            theta2: theta2.theta,
+        },
+        Sp2Cs::Theta2Free { theta1 } => Sp2::Theta2Free {
+            theta1: theta1.theta,
+        },
+        Sp2Cs::BothFree => Sp2::BothFree,
+        Sp2Cs::None(m) => Sp2::None(m),
+    }
 }
 
 /// Subproblem 2 ([MLS94] §3.3.2; §5.11): (θ₁, θ₂) with e^{ξ̂₁θ₁} e^{ξ̂₂θ₂} p = q for two

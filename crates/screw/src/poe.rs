@@ -178,6 +178,22 @@ impl Joint {
         self
     }
 
+    /// e^{ξ̂θ} from cos θ and sin θ (revolute) — for a prismatic joint `s` is taken as θ.
+    #[inline]
+    pub fn exp_cs(&self, c: f64, s: f64) -> Rigid {
+        match self.kind {
+            JointKind::Revolute => {
+                let r = Matrix3::identity() + self.wh * s + self.wh2 * (1.0 - c);
+                let p = self.point - r * self.point;
+                Rigid { r, p }
+            }
+            JointKind::Prismatic => Rigid {
+                r: Matrix3::identity(),
+                p: self.twist.v * s,
+            },
+        }
+    }
+
     /// e^{ξ̂θ} ([MLS94] Eq 2.36).
     #[inline]
     pub fn exp(&self, theta: f64) -> Rigid {

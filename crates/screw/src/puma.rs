@@ -11,7 +11,8 @@
 //! axes 1 and 2); (θ₁, θ₂) by subproblem 2 on e^{ξ̂₁θ₁}e^{ξ̂₂θ₂}(e^{ξ̂₃θ₃}P_w) = g₁P_w
 //! (Eq 5.11–5.13); (θ₄, θ₅) by subproblem 2 on e^{ξ̂₄θ₄}e^{ξ̂₅θ₅}q₆ = g₂q₆ (Eq 5.14);
 //! θ₆ by subproblem 1 (Eq 5.15). 2 × 2 × 2 = up to 8 solutions; each is checked by FK before
-//! it is returned.
+//! it is returned (the product of exponentials at the solution, its factors built from the
+//! cos θᵢ, sin θᵢ the subproblems found, so no trig is called twice).
 //!
 //! **Wrist singularity.** With this zero configuration axes 4 and 6 line up when θ₅ = ±π/2
 //! (ω₆ rotated by θ₅ about ω₅ = ŷ is (−cos θ₅, 0, sin θ₅)), not at θ₅ = 0 as in the DH
@@ -23,7 +24,7 @@
 
 use crate::error::{Result, ScrewError};
 use crate::paden_kahan::{
-    subproblem1_axis, subproblem2_axes, subproblem3_axis, wrap_angle, Miss, Sp1, Sp2, Sp3,
+    subproblem1_cs, subproblem2_cs, subproblem3_axis, wrap_angle, Angle, Miss, Sp1Cs, Sp2Cs, Sp3,
 };
 use crate::poe::{Chain, Joint, Rigid};
 use nalgebra::{Matrix3, Vector3};
@@ -408,12 +409,20 @@ impl Puma560 {
             Sp3::None(m) => return Err(unreachable_from(m)),
         };
         let mut last_miss: Option<Miss> = None;
-        for &t3 in &t3s[..n3] {
-            let e3 = self.joints[2].exp(t3);
+        let g_st0 = *self.chain.g_st0();
+        let zero = Angle {
+            theta: 0.0,
+            c: 1.0,
+            s: 0.0,
+        };
+        let rf = |i: usize| Angle::new(opts.reference[i]);
+        for &t3v in &t3s[..n3] {
+            let t3 = Angle::new(t3v);
+            let e3 = self.joints[2].exp_cs(t3.c, t3.s);
             let p2 = e3.transform_point(&self.pw);
             // Eq 5.11–5.13 as subproblem 2 on axes 1, 2 (meeting at P_b)
-            let mut arm = [(0.0, 0.0); 2];
-            let na = match subproblem2_axes(
+            let mut arm = [(zero, zero); 2];
+            let na = match subproblem2_cs(
                 &self.w[0],
                 &self.w[1],
                 &self.pb,
@@ -421,37 +430,37 @@ impl Puma560 {
                 &target,
                 tol.max(1e-12 * delta),
             ) {
-                Sp2::Pairs { n, sols } => {
+                Sp2Cs::Pairs { n, sols } => {
                     arm = sols;
                     n
                 }
-                Sp2::Theta1Free { theta2 } => {
+                Sp2Cs::Theta1Free { theta2 } => {
                     out.shoulder_singular = true;
-                    arm[0] = (opts.reference[0], theta2);
+                    arm[0] = (rf(0), theta2);
                     1
                 }
-                Sp2::Theta2Free { theta1 } => {
-                    arm[0] = (theta1, opts.reference[1]);
+                Sp2Cs::Theta2Free { theta1 } => {
+                    arm[0] = (theta1, rf(1));
                     1
                 }
-                Sp2::BothFree => {
-                    arm[0] = (opts.reference[0], opts.reference[1]);
+                Sp2Cs::BothFree => {
+                    arm[0] = (rf(0), rf(1));
                     1
                 }
-                Sp2::None(m) => {
+                Sp2Cs::None(m) => {
                     last_miss = Some(m);
                     0
                 }
             };
             for &(t1, t2) in &arm[..na] {
-                let e1 = self.joints[0].exp(t1);
-                let e2 = self.joints[1].exp(t2);
+                let e1 = self.joints[0].exp_cs(t1.c, t1.s);
+                let e2 = self.joints[1].exp_cs(t2.c, t2.s);
                 let e123 = e1.mul(&e2).mul(&e3);
                 // Eq 5.14
                 let g2 = e123.inverse().mul(&g1);
                 let q6t = g2.transform_point(&self.q6);
-                let mut wrist = [(0.0, 0.0); 2];
-                let nw = match subproblem2_axes(
+                let mut wrist = [(zero, zero); 2];
+                let nw = match subproblem2_cs(
                     &self.w[3],
                     &self.w[4],
                     &self.pw,
@@ -459,45 +468,52 @@ impl Puma560 {
                     &q6t,
                     tol.max(1e-12 * self.geometry.l2.abs()),
                 ) {
-                    Sp2::Pairs { n, sols } => {
+                    Sp2Cs::Pairs { n, sols } => {
                         wrist = sols;
                         n
                     }
-                    Sp2::Theta1Free { theta2 } => {
+                    Sp2Cs::Theta1Free { theta2 } => {
                         out.wrist_singular = true;
-                        wrist[0] = (opts.reference[3], theta2);
+                        wrist[0] = (rf(3), theta2);
                         1
                     }
-                    Sp2::Theta2Free { theta1 } => {
-                        wrist[0] = (theta1, opts.reference[4]);
+                    Sp2Cs::Theta2Free { theta1 } => {
+                        wrist[0] = (theta1, rf(4));
                         1
                     }
-                    Sp2::BothFree => {
-                        wrist[0] = (opts.reference[3], opts.reference[4]);
+                    Sp2Cs::BothFree => {
+                        wrist[0] = (rf(3), rf(4));
                         1
                     }
-                    Sp2::None(m) => {
+                    Sp2Cs::None(m) => {
                         last_miss = Some(m);
                         0
                     }
                 };
                 for &(t4, t5) in &wrist[..nw] {
-                    let e45 = self.joints[3].exp(t4).mul(&self.joints[4].exp(t5));
+                    let e45 = self.joints[3]
+                        .exp_cs(t4.c, t4.s)
+                        .mul(&self.joints[4].exp_cs(t5.c, t5.s));
                     let rest = e45.inverse().mul(&g2);
                     let pt = rest.transform_point(&self.p_off);
                     // Eq 5.15 (θ₆ by subproblem 1); a near-singular wrist makes the data only
                     // approximately consistent, so a loose tolerance, then the FK check decides.
-                    let t6 = match subproblem1_axis(&self.w[5], &self.r[5], &self.p_off, &pt, 1e-3)
-                    {
-                        Sp1::One(a) => a,
-                        Sp1::Infinite => opts.reference[5],
-                        Sp1::None(m) => {
+                    let t6 = match subproblem1_cs(&self.w[5], &self.r[5], &self.p_off, &pt, 1e-3) {
+                        Sp1Cs::One(a) => a,
+                        Sp1Cs::Infinite => rf(5),
+                        Sp1Cs::None(m) => {
                             last_miss = Some(m);
                             continue;
                         }
                     };
-                    let q = [t1, t2, t3, t4, t5, t6];
-                    let err = self.fk(&q).max_abs_diff(g_d);
+                    let q = [t1.theta, t2.theta, t3.theta, t4.theta, t5.theta, t6.theta];
+                    // the FK check: the product of exponentials at this solution (Eq 3.12),
+                    // its factors built from each joint's cos θ, sin θ
+                    let g = e123
+                        .mul(&e45)
+                        .mul(&self.joints[5].exp_cs(t6.c, t6.s))
+                        .mul(&g_st0);
+                    let err = g.max_abs_diff(g_d);
                     if err <= opts.check_tol {
                         out.max_error = out.max_error.max(err);
                         out.push(q);

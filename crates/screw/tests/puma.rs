@@ -183,7 +183,19 @@ fn wrist_singularity_is_handled_without_nan() {
         assert!(p.fk(s).max_abs_diff(&g) < 1e-9);
         // θ4 taken from the reference (0), the sum carried by θ6
     }
-    assert!(sols.as_slice().iter().any(|s| s[3] == 0.0));
+    // the generating arm is found with θ4 = 0 and θ6 = θ4 + θ6 of the original (axes 4 ∥ 6)
+    assert!(
+        sols.as_slice().iter().any(|s| {
+            (s[0] - 0.2).abs() < 1e-9
+                && (s[1] + 0.3).abs() < 1e-9
+                && (s[2] - 0.4).abs() < 1e-9
+                && s[3].abs() < 1e-12
+                && (s[4] - PI / 2.0).abs() < 1e-6
+                && (s[5] - 1.2).abs() < 1e-6
+        }),
+        "{:?}",
+        sols.as_slice()
+    );
 }
 
 #[test]

@@ -283,6 +283,20 @@ pub fn subproblem2_cs(
     q: &Vector3<f64>,
     tol: f64,
 ) -> Sp2Cs {
+    subproblem2_cs_first(w1, w2, r, p, q, tol, 2)
+}
+
+/// [`subproblem2_cs`] computing at most `want` pairs (1 when the caller gets the other pair
+/// from a symmetry, as the PUMA's wrist does).
+pub fn subproblem2_cs_first(
+    w1: &Vector3<f64>,
+    w2: &Vector3<f64>,
+    r: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    tol: f64,
+    want: usize,
+) -> Sp2Cs {
     let u = p - r;
     let v = q - r;
     let nu = u.norm();
@@ -316,7 +330,7 @@ pub fn subproblem2_cs(
         });
     };
     let base = w1 * alpha + w2 * beta;
-    let n = if gamma == 0.0 { 1 } else { 2 };
+    let n = if gamma == 0.0 { 1 } else { 2.min(want.max(1)) };
     let zero = Angle {
         theta: 0.0,
         c: 1.0,

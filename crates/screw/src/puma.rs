@@ -24,7 +24,8 @@
 
 use crate::error::{Result, ScrewError};
 use crate::paden_kahan::{
-    subproblem1_cs, subproblem2_cs, subproblem3_axis, wrap_angle, Angle, Miss, Sp1Cs, Sp2Cs, Sp3,
+    subproblem1_cs, subproblem2_cs, subproblem2_cs_first, subproblem3_axis, wrap_angle, Angle,
+    Miss, Sp1Cs, Sp2Cs, Sp3,
 };
 use crate::poe::{Chain, Joint, Rigid};
 use nalgebra::{Matrix3, Vector3};
@@ -459,59 +460,77 @@ impl Puma560 {
                 // Eq 5.14
                 let g2 = e123.inverse().mul(&g1);
                 let q6t = g2.transform_point(&self.q6);
-                let mut wrist = [(zero, zero); 2];
-                let nw = match subproblem2_cs(
+                let (t4, t5) = match subproblem2_cs_first(
                     &self.w[3],
                     &self.w[4],
                     &self.pw,
                     &self.q6,
                     &q6t,
                     tol.max(1e-12 * self.geometry.l2.abs()),
+                    1,
                 ) {
-                    Sp2Cs::Pairs { n, sols } => {
-                        wrist = sols;
-                        n
-                    }
+                    Sp2Cs::Pairs { sols, .. } => sols[0],
                     Sp2Cs::Theta1Free { theta2 } => {
                         out.wrist_singular = true;
-                        wrist[0] = (rf(3), theta2);
-                        1
+                        (rf(3), theta2)
                     }
-                    Sp2Cs::Theta2Free { theta1 } => {
-                        wrist[0] = (theta1, rf(4));
-                        1
-                    }
-                    Sp2Cs::BothFree => {
-                        wrist[0] = (rf(3), rf(4));
-                        1
-                    }
+                    Sp2Cs::Theta2Free { theta1 } => (theta1, rf(4)),
+                    Sp2Cs::BothFree => (rf(3), rf(4)),
                     Sp2Cs::None(m) => {
                         last_miss = Some(m);
-                        0
+                        continue;
                     }
                 };
-                for &(t4, t5) in &wrist[..nw] {
-                    let e45 = self.joints[3]
-                        .exp_cs(t4.c, t4.s)
-                        .mul(&self.joints[4].exp_cs(t5.c, t5.s));
-                    let rest = e45.inverse().mul(&g2);
-                    let pt = rest.transform_point(&self.p_off);
-                    // Eq 5.15 (θ₆ by subproblem 1); a near-singular wrist makes the data only
-                    // approximately consistent, so a loose tolerance, then the FK check decides.
-                    let t6 = match subproblem1_cs(&self.w[5], &self.r[5], &self.p_off, &pt, 1e-3) {
-                        Sp1Cs::One(a) => a,
-                        Sp1Cs::Infinite => rf(5),
-                        Sp1Cs::None(m) => {
-                            last_miss = Some(m);
-                            continue;
-                        }
+                let e45 = self.joints[3]
+                    .exp_cs(t4.c, t4.s)
+                    .mul(&self.joints[4].exp_cs(t5.c, t5.s));
+                let rest = e45.inverse().mul(&g2);
+                let pt = rest.transform_point(&self.p_off);
+                // Eq 5.15 (θ₆ by subproblem 1); a near-singular wrist makes the data only
+                // approximately consistent, so a loose tolerance, then the FK check decides.
+                let t6 = match subproblem1_cs(&self.w[5], &self.r[5], &self.p_off, &pt, 1e-3) {
+                    Sp1Cs::One(a) => a,
+                    Sp1Cs::Infinite => rf(5),
+                    Sp1Cs::None(m) => {
+                        last_miss = Some(m);
+                        continue;
+                    }
+                };
+                // The other wrist branch: for ω₄ ⊥ ω₅ ⊥ ω₆ with ω₄ × ω₅ ∥ ω₆ (z, y, −x here),
+                // R₄(θ₄ + π) R₅(π − θ₅) R₆(θ₆ + π) = R₄(θ₄) R₅(θ₅) R₆(θ₆), since
+                // R₄(π)R₅(π) = R₆(π) and conjugating by R₆(π) flips ω₅. It is the second
+                // subproblem-2 pair, obtained without trig, and is FK-checked like the first.
+                let flip = (
+                    Angle {
+                        theta: wrap_angle(t4.theta + PI),
+                        c: -t4.c,
+                        s: -t4.s,
+                    },
+                    Angle {
+                        theta: wrap_angle(PI - t5.theta),
+                        c: -t5.c,
+                        s: t5.s,
+                    },
+                    Angle {
+                        theta: wrap_angle(t6.theta + PI),
+                        c: -t6.c,
+                        s: -t6.s,
+                    },
+                );
+                for (k, &(a4, a5, a6)) in [(t4, t5, t6), flip].iter().enumerate() {
+                    let e45k = if k == 0 {
+                        e45
+                    } else {
+                        self.joints[3]
+                            .exp_cs(a4.c, a4.s)
+                            .mul(&self.joints[4].exp_cs(a5.c, a5.s))
                     };
-                    let q = [t1.theta, t2.theta, t3.theta, t4.theta, t5.theta, t6.theta];
+                    let q = [t1.theta, t2.theta, t3.theta, a4.theta, a5.theta, a6.theta];
                     // the FK check: the product of exponentials at this solution (Eq 3.12),
                     // its factors built from each joint's cos θ, sin θ
                     let g = e123
-                        .mul(&e45)
-                        .mul(&self.joints[5].exp_cs(t6.c, t6.s))
+                        .mul(&e45k)
+                        .mul(&self.joints[5].exp_cs(a6.c, a6.s))
                         .mul(&g_st0);
                     let err = g.max_abs_diff(g_d);
                     if err <= opts.check_tol {

@@ -316,19 +316,30 @@ impl Chain {
         Ok(self.fk_unchecked(q, data))
     }
 
-    /// [`Chain::fk`] without the length/finiteness check (q must have `dof()` entries; extra
-    /// entries are ignored, missing ones panic on indexing — use only on checked data).
+    /// [`Chain::fk`] without the length/finiteness check: joints beyond `q.len()` are taken
+    /// at 0 (never panics). A `data` made for another chain is resized (allocating once).
     #[inline]
     pub fn fk_unchecked(&self, q: &[f64], data: &mut ChainData) -> Rigid {
+        self.fit(data);
         let mut g = Rigid::identity();
         data.prefix[0] = g;
-        for (i, j) in self.joints.iter().enumerate() {
-            g = g.mul(&j.exp(q[i]));
+        for (i, (j, &t)) in self.joints.iter().zip(q.iter()).enumerate() {
+            g = g.mul(&j.exp(t));
+            data.prefix[i + 1] = g;
+        }
+        for i in q.len().min(self.joints.len())..self.joints.len() {
             data.prefix[i + 1] = g;
         }
         let pose = g.mul(&self.g_st0);
         data.pose = pose;
         pose
+    }
+
+    fn fit(&self, data: &mut ChainData) {
+        let n = self.joints.len();
+        if data.prefix.len() != n + 1 || data.jacobian.ncols() != n {
+            *data = self.data();
+        }
     }
 
     /// FK without scratch (no heap allocation either; no prefix kept).

@@ -121,3 +121,17 @@ fn with_tool_moves_the_tool_frame() {
     let q = [0.3, 0.2, -0.1, 0.5, 0.4, 0.3];
     assert!(chain.fk_pose(&q).unwrap().max_abs_diff(&finger.fk(&q)) < 1e-12);
 }
+
+#[test]
+fn data_from_another_chain_does_not_panic() {
+    let puma = Puma560::new(PumaTool::Wrist);
+    let small = mixed_chain();
+    let mut d = small.data();
+    let q = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
+    let a = puma.chain().fk(&q, &mut d).unwrap();
+    assert!(a.max_abs_diff(&puma.fk(&q)) < 1e-13);
+    assert!(puma.chain().jacobian_spatial(&q, &mut small.data()).is_ok());
+    // short joint vector to the unchecked path: missing joints at zero, no panic
+    let g = puma.chain().fk_unchecked(&q[..3], &mut d);
+    assert!(g.max_abs_diff(&puma.fk(&[0.1, 0.2, 0.3, 0.0, 0.0, 0.0])) < 1e-13);
+}

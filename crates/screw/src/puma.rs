@@ -382,6 +382,10 @@ impl Puma560 {
         // Eq 5.6
         let g1 = g_d.mul(&self.g_st0_inv);
         let target = g1.transform_point(&self.pw);
+        // g₁ applied to the two points the wrist subproblems use (g₂ = e₁₂₃⁻¹ g₁ is only ever
+        // applied to them, so it is never formed)
+        let g1_q6 = g1.transform_point(&self.q6);
+        let g1_poff = g1.transform_point(&self.p_off);
         let delta = (target - self.pb).norm();
         // Eq 5.10 as subproblem 3
         let t3s: [f64; 2];
@@ -458,8 +462,8 @@ impl Puma560 {
                 let e2 = self.joints[1].exp_cs(t2.c, t2.s);
                 let e123 = e1.mul(&e2).mul(&e3);
                 // Eq 5.14
-                let g2 = e123.inverse().mul(&g1);
-                let q6t = g2.transform_point(&self.q6);
+                let q6t = inverse_apply(&e123, &g1_q6);
+                let g2_poff = inverse_apply(&e123, &g1_poff);
                 let (t4, t5) = match subproblem2_cs_first(
                     &self.w[3],
                     &self.w[4],
@@ -484,8 +488,7 @@ impl Puma560 {
                 let e45 = self.joints[3]
                     .exp_cs(t4.c, t4.s)
                     .mul(&self.joints[4].exp_cs(t5.c, t5.s));
-                let rest = e45.inverse().mul(&g2);
-                let pt = rest.transform_point(&self.p_off);
+                let pt = inverse_apply(&e45, &g2_poff);
                 // Eq 5.15 (θ₆ by subproblem 1); a near-singular wrist makes the data only
                 // approximately consistent, so a loose tolerance, then the FK check decides.
                 let t6 = match subproblem1_cs(&self.w[5], &self.r[5], &self.p_off, &pt, 1e-3) {
@@ -557,6 +560,12 @@ impl Puma560 {
         }
         Ok(out)
     }
+}
+
+/// g⁻¹ x = Rᵀ(x − p).
+#[inline]
+fn inverse_apply(g: &Rigid, x: &Vector3<f64>) -> Vector3<f64> {
+    g.r.tr_mul(&(x - g.p))
 }
 
 fn unreachable_from(m: Miss) -> ScrewError {

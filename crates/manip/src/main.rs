@@ -7,6 +7,7 @@ mod cmd;
 mod error;
 mod figure;
 mod report;
+mod suite;
 
 use clap::{Parser, Subcommand};
 use error::CliError;

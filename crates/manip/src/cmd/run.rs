@@ -32,7 +32,10 @@ type Step = (&'static str, fn(&SuiteOptions) -> Result<Section, CliError>);
 
 /// The default suite, in report order.
 fn suite() -> Vec<Step> {
-    vec![]
+    vec![(
+        "PUMA circle (Fig 5.23)",
+        crate::suite::kinematics::puma_circle,
+    )]
 }
 
 /// Run the default suite.

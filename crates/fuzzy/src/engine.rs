@@ -1,0 +1,625 @@
+//! The controller (an immutable Mamdani engine) and its evaluation scratch.
+//!
+//! Model/data split (DESIGN.md): [`Engine`] is validated once and never changes; [`Scratch`]
+//! holds every buffer an evaluation needs, sized from the engine, so repeated evaluation does
+//! not allocate.
+
+use crate::defuzz::{self, Activated, DefuzzBuf, Defuzzifier};
+use crate::error::{FuzzyError, Result};
+use crate::norm::SNorm;
+use crate::rule::{RuleBlock, Vocabulary};
+use crate::term::Term;
+
+/// An input linguistic variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputVariable {
+    /// Name used in rules and on the command line.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// Disabled inputs make their propositions 0 (fuzzylite).
+    pub enabled: bool,
+    /// Universe `[lo, hi]`.
+    pub range: (f64, f64),
+    /// Clamp input values into the range before fuzzification.
+    pub lock_range: bool,
+    /// The linguistic terms.
+    pub terms: Vec<Term>,
+}
+
+/// An output linguistic variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputVariable {
+    /// Name.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// Disabled outputs are not defuzzified (they take the no-fire value).
+    pub enabled: bool,
+    /// Universe `[lo, hi]`; the integral defuzzifiers integrate over it.
+    pub range: (f64, f64),
+    /// Clamp the crisp output into the range.
+    pub lock_range: bool,
+    /// Aggregation S-norm (FLL `aggregation:`).
+    pub aggregation: SNorm,
+    /// The defuzzifier this crate uses.
+    pub defuzzifier: Defuzzifier,
+    /// The defuzzifier written on the standard FLL `defuzzifier:` line when it differs from
+    /// `defuzzifier` (our extension is then written on a `#@ defuzzifier:` comment line that
+    /// fuzzylite ignores, so fuzzylite evaluates with this one).
+    pub fll_defuzzifier: Option<Defuzzifier>,
+    /// No-fire policy, part 1: the value when no rule fires (FLL `default:`). `NaN` means
+    /// "error": evaluation returns [`FuzzyError::NoRuleFired`].
+    pub default: f64,
+    /// No-fire policy, part 2: keep the previous output instead (FLL `lock-previous:`); the
+    /// default applies while there is none.
+    pub lock_previous: bool,
+    /// The linguistic terms.
+    pub terms: Vec<Term>,
+}
+
+/// A validated Mamdani controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Engine {
+    name: String,
+    description: String,
+    inputs: Vec<InputVariable>,
+    outputs: Vec<OutputVariable>,
+    blocks: Vec<RuleBlock>,
+}
+
+/// One rule that fired in the last evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FiredRule {
+    /// Rule block index.
+    pub block: usize,
+    /// Rule index within the block.
+    pub rule: usize,
+    /// Activation degree (rule weight applied).
+    pub degree: f64,
+    /// The rule's text.
+    pub text: String,
+}
+
+/// Buffers for evaluating one [`Engine`]; make it with [`Engine::scratch`] and reuse it.
+#[derive(Debug, Clone)]
+pub struct Scratch {
+    values: Vec<f64>,
+    mu: Vec<f64>,
+    offsets: Vec<usize>,
+    enabled: Vec<bool>,
+    degrees: Vec<f64>,
+    activated: Vec<Activated>,
+    outputs: Vec<f64>,
+    previous: Vec<f64>,
+    buf: DefuzzBuf,
+}
+
+impl Scratch {
+    /// Total reserved capacity of the buffers; unchanged across evaluations means no
+    /// allocation happened.
+    pub fn footprint(&self) -> usize {
+        self.values.capacity()
+            + self.mu.capacity()
+            + self.offsets.capacity()
+            + self.enabled.capacity()
+            + self.degrees.capacity()
+            + self.activated.capacity()
+            + self.outputs.capacity()
+            + self.previous.capacity()
+            + self.buf.footprint()
+    }
+
+    /// Activation degree of every rule in the last evaluation (blocks concatenated).
+    pub fn rule_degrees(&self) -> &[f64] {
+        &self.degrees
+    }
+
+    /// Memberships of the last inputs, input by input, term by term.
+    pub fn memberships(&self) -> &[f64] {
+        &self.mu
+    }
+
+    /// Forget previous outputs (for `lock-previous`).
+    pub fn reset(&mut self) {
+        self.previous.iter_mut().for_each(|p| *p = f64::NAN);
+    }
+}
+
+fn check_range(what: &str, name: &str, r: (f64, f64)) -> Result<()> {
+    if r.0.is_finite() && r.1.is_finite() && r.0 < r.1 {
+        Ok(())
+    } else {
+        Err(FuzzyError::Invalid(format!(
+            "{what} '{name}': range must be finite with lo < hi, got [{}, {}]",
+            r.0, r.1
+        )))
+    }
+}
+
+fn check_terms(what: &str, name: &str, terms: &[Term]) -> Result<()> {
+    for (i, t) in terms.iter().enumerate() {
+        if terms[..i].iter().any(|u| u.name == t.name) {
+            return Err(FuzzyError::Invalid(format!(
+                "{what} '{name}': term '{}' defined twice",
+                t.name
+            )));
+        }
+        if !(t.height.is_finite() && t.height >= 0.0) {
+            return Err(FuzzyError::Invalid(format!(
+                "{what} '{name}': term '{}' has height {}, expected a finite value >= 0",
+                t.name, t.height
+            )));
+        }
+    }
+    Ok(())
+}
+
+impl Engine {
+    /// Build and validate a controller.
+    pub fn new(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        inputs: Vec<InputVariable>,
+        outputs: Vec<OutputVariable>,
+        blocks: Vec<RuleBlock>,
+    ) -> Result<Engine> {
+        let mut e = Engine {
+            name: name.into(),
+            description: description.into(),
+            inputs,
+            outputs,
+            blocks,
+        };
+        // one representation per meaning, so that FLL write -> read is the identity
+        for o in &mut e.outputs {
+            if let Defuzzifier::ClippedAreaCentroid {
+                weight_input: None,
+                weight,
+            } = &mut o.defuzzifier
+            {
+                *weight = 1.0;
+            }
+            let is_cac = matches!(o.defuzzifier, Defuzzifier::ClippedAreaCentroid { .. });
+            if is_cac
+                && (o.fll_defuzzifier.is_none()
+                    || matches!(
+                        o.fll_defuzzifier,
+                        Some(Defuzzifier::ClippedAreaCentroid { .. })
+                    ))
+            {
+                o.fll_defuzzifier = Some(Defuzzifier::centroid());
+            }
+            if !is_cac {
+                o.fll_defuzzifier = None;
+            }
+        }
+        e.validate()?;
+        Ok(e)
+    }
+
+    fn validate(&self) -> Result<()> {
+        let names: Vec<&str> = self
+            .inputs
+            .iter()
+            .map(|v| v.name.as_str())
+            .chain(self.outputs.iter().map(|v| v.name.as_str()))
+            .collect();
+        for (i, n) in names.iter().enumerate() {
+            if names[..i].contains(n) {
+                return Err(FuzzyError::Invalid(format!("variable '{n}' defined twice")));
+            }
+        }
+        for v in &self.inputs {
+            check_range("input", &v.name, v.range)?;
+            check_terms("input", &v.name, &v.terms)?;
+        }
+        for v in &self.outputs {
+            check_range("output", &v.name, v.range)?;
+            check_terms("output", &v.name, &v.terms)?;
+            if v.default.is_infinite() {
+                return Err(FuzzyError::Invalid(format!(
+                    "output '{}': default must be finite or nan, got {}",
+                    v.name, v.default
+                )));
+            }
+            if let Defuzzifier::ClippedAreaCentroid {
+                weight_input,
+                weight,
+            } = v.defuzzifier
+            {
+                if !(weight.is_finite() && weight > 0.0) {
+                    return Err(FuzzyError::Invalid(format!(
+                        "output '{}': ClippedAreaCentroid weight must be finite and > 0, got {weight}",
+                        v.name
+                    )));
+                }
+                if let Some(i) = weight_input {
+                    if i >= self.inputs.len() {
+                        return Err(FuzzyError::Invalid(format!(
+                            "output '{}': weighted input index {i} out of range",
+                            v.name
+                        )));
+                    }
+                }
+                for t in &v.terms {
+                    if defuzz::span_centroid(&t.shape).is_none() {
+                        return Err(FuzzyError::Invalid(format!(
+                            "output '{}': ClippedAreaCentroid (Eq 3.30) needs Triangle or Ramp \
+                             terms with finite vertices, term '{}' is a {}",
+                            v.name,
+                            t.name,
+                            t.shape.fll_name()
+                        )));
+                    }
+                }
+            }
+        }
+        for b in &self.blocks {
+            for (ri, r) in b.rules.iter().enumerate() {
+                let mut bad = None;
+                r.antecedent.for_each_prop(&mut |p| {
+                    let ok = self
+                        .inputs
+                        .get(p.variable)
+                        .is_some_and(|v| p.term.map_or(true, |t| t < v.terms.len()));
+                    if !ok {
+                        bad = Some(format!(
+                            "rule {ri} of block '{}' refers to a missing input or term",
+                            b.name
+                        ));
+                    }
+                });
+                for c in &r.consequents {
+                    let ok = self
+                        .outputs
+                        .get(c.variable)
+                        .is_some_and(|v| c.term.is_some_and(|t| t < v.terms.len()));
+                    if !ok {
+                        bad = Some(format!(
+                            "rule {ri} of block '{}': consequent needs an output term",
+                            b.name
+                        ));
+                    }
+                }
+                if r.antecedent.uses_and() && b.conjunction.is_none() {
+                    bad = Some(format!(
+                        "rule {ri} of block '{}' uses 'and' but the block has no conjunction",
+                        b.name
+                    ));
+                }
+                if r.antecedent.uses_or() && b.disjunction.is_none() {
+                    bad = Some(format!(
+                        "rule {ri} of block '{}' uses 'or' but the block has no disjunction",
+                        b.name
+                    ));
+                }
+                if !(r.weight.is_finite() && r.weight >= 0.0) {
+                    bad = Some(format!(
+                        "rule {ri} of block '{}': weight {}",
+                        b.name, r.weight
+                    ));
+                }
+                if let Some(m) = bad {
+                    return Err(FuzzyError::Invalid(m));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Controller name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Controller description.
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+    /// Input variables.
+    pub fn inputs(&self) -> &[InputVariable] {
+        &self.inputs
+    }
+    /// Output variables.
+    pub fn outputs(&self) -> &[OutputVariable] {
+        &self.outputs
+    }
+    /// Rule blocks.
+    pub fn rule_blocks(&self) -> &[RuleBlock] {
+        &self.blocks
+    }
+    /// Index of the input called `name`.
+    pub fn input_index(&self, name: &str) -> Option<usize> {
+        self.inputs.iter().position(|v| v.name == name)
+    }
+    /// Index of the output called `name`.
+    pub fn output_index(&self, name: &str) -> Option<usize> {
+        self.outputs.iter().position(|v| v.name == name)
+    }
+
+    /// Take the controller apart (to change it and build a new one with [`Engine::new`]).
+    pub fn into_parts(
+        self,
+    ) -> (
+        String,
+        String,
+        Vec<InputVariable>,
+        Vec<OutputVariable>,
+        Vec<RuleBlock>,
+    ) {
+        (
+            self.name,
+            self.description,
+            self.inputs,
+            self.outputs,
+            self.blocks,
+        )
+    }
+
+    /// The same controller with every output using `def` (the `--defuzzifier` option). The
+    /// standard FLL line keeps what the file had.
+    pub fn with_defuzzifier(&self, def: &Defuzzifier) -> Result<Engine> {
+        let mut e = self.clone();
+        for o in &mut e.outputs {
+            let mut d = def.clone();
+            if let (
+                Defuzzifier::ClippedAreaCentroid {
+                    weight_input,
+                    weight,
+                },
+                Defuzzifier::ClippedAreaCentroid {
+                    weight_input: wi0,
+                    weight: w0,
+                },
+            ) = (&mut d, &o.defuzzifier)
+            {
+                if weight_input.is_none() {
+                    *weight_input = *wi0;
+                    *weight = *w0;
+                }
+            }
+            // what the standard FLL line says
+            let standard = o
+                .fll_defuzzifier
+                .clone()
+                .unwrap_or_else(|| o.defuzzifier.clone());
+            if matches!(d, Defuzzifier::ClippedAreaCentroid { .. }) {
+                o.fll_defuzzifier = Some(
+                    if matches!(standard, Defuzzifier::ClippedAreaCentroid { .. }) {
+                        Defuzzifier::centroid()
+                    } else {
+                        standard
+                    },
+                );
+            } else {
+                o.fll_defuzzifier = None;
+            }
+            o.defuzzifier = d;
+        }
+        e.validate()?;
+        Ok(e)
+    }
+
+    /// The names the rules refer to.
+    pub fn with_vocabulary<R>(&self, f: impl FnOnce(&Vocabulary<'_>) -> R) -> R {
+        let ins: Vec<(&str, &[Term])> = self
+            .inputs
+            .iter()
+            .map(|v| (v.name.as_str(), v.terms.as_slice()))
+            .collect();
+        let outs: Vec<(&str, &[Term])> = self
+            .outputs
+            .iter()
+            .map(|v| (v.name.as_str(), v.terms.as_slice()))
+            .collect();
+        f(&Vocabulary {
+            inputs: &ins,
+            outputs: &outs,
+        })
+    }
+
+    /// A scratch sized for this controller.
+    pub fn scratch(&self) -> Scratch {
+        let nmu: usize = self.inputs.iter().map(|v| v.terms.len()).sum();
+        let mut offsets = Vec::with_capacity(self.inputs.len());
+        let mut o = 0;
+        for v in &self.inputs {
+            offsets.push(o);
+            o += v.terms.len();
+        }
+        let nrules: usize = self.blocks.iter().map(|b| b.rules.len()).sum();
+        let nact: usize = self
+            .blocks
+            .iter()
+            .flat_map(|b| b.rules.iter())
+            .map(|r| r.consequents.len())
+            .sum();
+        Scratch {
+            values: vec![0.0; self.inputs.len()],
+            mu: vec![0.0; nmu],
+            offsets,
+            enabled: self.inputs.iter().map(|v| v.enabled).collect(),
+            degrees: vec![0.0; nrules],
+            activated: Vec::with_capacity(nact),
+            outputs: vec![0.0; self.outputs.len()],
+            previous: vec![f64::NAN; self.outputs.len()],
+            buf: DefuzzBuf::with_capacity(nact),
+        }
+    }
+
+    /// Evaluate the controller: `inputs` in the order of [`Engine::inputs`]; returns the crisp
+    /// outputs in the order of [`Engine::outputs`]. Does not allocate once `scratch` is warm.
+    pub fn evaluate<'s>(&self, inputs: &[f64], scratch: &'s mut Scratch) -> Result<&'s [f64]> {
+        if inputs.len() != self.inputs.len() {
+            return Err(FuzzyError::Input(format!(
+                "controller '{}' takes {} inputs, got {}",
+                self.name,
+                self.inputs.len(),
+                inputs.len()
+            )));
+        }
+        if scratch.mu.len() != self.inputs.iter().map(|v| v.terms.len()).sum::<usize>()
+            || scratch.degrees.len() != self.blocks.iter().map(|b| b.rules.len()).sum::<usize>()
+            || scratch.outputs.len() != self.outputs.len()
+        {
+            *scratch = self.scratch();
+        }
+        for (i, (v, &x)) in self.inputs.iter().zip(inputs).enumerate() {
+            if !x.is_finite() {
+                return Err(FuzzyError::Input(format!(
+                    "input '{}' = {x}, expected a finite number",
+                    v.name
+                )));
+            }
+            let x = if v.lock_range {
+                x.clamp(v.range.0, v.range.1)
+            } else {
+                x
+            };
+            scratch.values[i] = x;
+            let off = scratch.offsets[i];
+            for (k, t) in v.terms.iter().enumerate() {
+                scratch.mu[off + k] = t.membership(x);
+            }
+        }
+        scratch.activated.clear();
+        let mut flat = 0;
+        for b in &self.blocks {
+            let conj = b.conjunction.unwrap_or(crate::norm::TNorm::Minimum);
+            let disj = b.disjunction.unwrap_or(SNorm::Maximum);
+            for r in &b.rules {
+                let raw = if b.enabled {
+                    r.antecedent
+                        .degree(&scratch.mu, &scratch.offsets, &scratch.enabled, conj, disj)
+                } else {
+                    0.0
+                };
+                let degree = r.weight * raw;
+                scratch.degrees[flat] = degree;
+                if degree > 0.0 {
+                    for c in &r.consequents {
+                        let Some(term) = c.term else { continue };
+                        let d = c.hedge(degree);
+                        if d <= 0.0 {
+                            continue;
+                        }
+                        let weighted = match self.outputs.get(c.variable).map(|o| &o.defuzzifier) {
+                            Some(Defuzzifier::ClippedAreaCentroid {
+                                weight_input: Some(wi),
+                                ..
+                            }) => {
+                                r.antecedent.prop_value(
+                                    *wi,
+                                    &scratch.mu,
+                                    &scratch.offsets,
+                                    &scratch.enabled,
+                                ) == Some(raw)
+                            }
+                            _ => false,
+                        };
+                        scratch.activated.push(Activated {
+                            output: c.variable,
+                            term,
+                            degree: d,
+                            implication: b.implication,
+                            rule: flat,
+                            weighted,
+                        });
+                    }
+                }
+                flat += 1;
+            }
+        }
+        for (o, v) in self.outputs.iter().enumerate() {
+            let value = if v.enabled {
+                defuzz::defuzzify(
+                    &v.defuzzifier,
+                    &v.terms,
+                    &scratch.activated,
+                    o,
+                    v.aggregation,
+                    v.range,
+                    &mut scratch.buf,
+                )
+            } else {
+                None
+            };
+            let value = match value {
+                Some(x) if x.is_finite() => x,
+                _ => {
+                    let prev = scratch.previous[o];
+                    if v.lock_previous && prev.is_finite() {
+                        prev
+                    } else if v.default.is_finite() {
+                        v.default
+                    } else {
+                        return Err(FuzzyError::NoRuleFired {
+                            output: v.name.clone(),
+                        });
+                    }
+                }
+            };
+            let value = if v.lock_range {
+                value.clamp(v.range.0, v.range.1)
+            } else {
+                value
+            };
+            scratch.outputs[o] = value;
+            scratch.previous[o] = value;
+        }
+        Ok(&scratch.outputs)
+    }
+
+    /// Evaluate with named inputs (allocates; for tools and tests).
+    pub fn evaluate_named(&self, inputs: &[(&str, f64)]) -> Result<Vec<(String, f64)>> {
+        let mut values = vec![f64::NAN; self.inputs.len()];
+        for (n, x) in inputs {
+            let i = self.input_index(n).ok_or_else(|| {
+                let known: Vec<&str> = self.inputs.iter().map(|v| v.name.as_str()).collect();
+                FuzzyError::Input(format!(
+                    "'{n}' is not an input of '{}' (inputs: {})",
+                    self.name,
+                    known.join(", ")
+                ))
+            })?;
+            values[i] = *x;
+        }
+        if let Some(i) = values.iter().position(|v| v.is_nan()) {
+            return Err(FuzzyError::Input(format!(
+                "no value given for input '{}'",
+                self.inputs[i].name
+            )));
+        }
+        let mut s = self.scratch();
+        let out = self.evaluate(&values, &mut s)?;
+        Ok(self
+            .outputs
+            .iter()
+            .zip(out)
+            .map(|(v, &x)| (v.name.clone(), x))
+            .collect())
+    }
+
+    /// The rules that fired (degree > 0) in the evaluation `scratch` last held.
+    pub fn fired_rules(&self, scratch: &Scratch) -> Vec<FiredRule> {
+        let mut out = Vec::new();
+        self.with_vocabulary(|voc| {
+            let mut flat = 0;
+            for (bi, b) in self.blocks.iter().enumerate() {
+                for (ri, r) in b.rules.iter().enumerate() {
+                    let d = scratch.degrees.get(flat).copied().unwrap_or(0.0);
+                    if d > 0.0 {
+                        out.push(FiredRule {
+                            block: bi,
+                            rule: ri,
+                            degree: d,
+                            text: r.to_text(voc),
+                        });
+                    }
+                    flat += 1;
+                }
+            }
+        });
+        out
+    }
+}

@@ -28,7 +28,7 @@ pub struct InputVariable {
 }
 
 /// An output linguistic variable.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct OutputVariable {
     /// Name.
     pub name: String,
@@ -56,6 +56,23 @@ pub struct OutputVariable {
     pub lock_previous: bool,
     /// The linguistic terms.
     pub terms: Vec<Term>,
+}
+
+impl PartialEq for OutputVariable {
+    /// Field by field, with a `nan` default equal to a `nan` default.
+    fn eq(&self, o: &Self) -> bool {
+        self.name == o.name
+            && self.description == o.description
+            && self.enabled == o.enabled
+            && self.range == o.range
+            && self.lock_range == o.lock_range
+            && self.aggregation == o.aggregation
+            && self.defuzzifier == o.defuzzifier
+            && self.fll_defuzzifier == o.fll_defuzzifier
+            && (self.default == o.default || (self.default.is_nan() && o.default.is_nan()))
+            && self.lock_previous == o.lock_previous
+            && self.terms == o.terms
+    }
 }
 
 /// A validated Mamdani controller.

@@ -151,20 +151,30 @@ impl Expr {
         self.uses(false)
     }
 
-    fn write(&self, names: &[(&str, &[Term])], out: &mut String, parent_and: bool, right: bool) {
+    fn write(
+        &self,
+        names: &[(&str, &[Term])],
+        out: &mut String,
+        parent: Option<bool>,
+        right: bool,
+    ) {
         match self {
             Expr::Prop(p) => p.write(names, out),
             Expr::And(a, b) | Expr::Or(a, b) => {
                 let is_and = matches!(self, Expr::And(..));
                 // `and` binds tighter: an `or` under an `and` needs parentheses, and so does a
                 // right operand of the same operator (the parser is left-associative).
-                let paren = (parent_and && !is_and) || right;
+                let paren = match parent {
+                    Some(true) => !is_and || right,
+                    Some(false) => !is_and && right,
+                    None => false,
+                };
                 if paren {
                     out.push('(');
                 }
-                a.write(names, out, is_and, false);
+                a.write(names, out, Some(is_and), false);
                 out.push_str(if is_and { " and " } else { " or " });
-                b.write(names, out, is_and, true);
+                b.write(names, out, Some(is_and), true);
                 if paren {
                     out.push(')');
                 }
@@ -217,7 +227,7 @@ impl Rule {
     /// The rule in FLL text (`if ... then ... [with w]`).
     pub fn to_text(&self, vocab: &Vocabulary<'_>) -> String {
         let mut s = String::from("if ");
-        self.antecedent.write(vocab.inputs, &mut s, false, false);
+        self.antecedent.write(vocab.inputs, &mut s, None, false);
         s.push_str(" then ");
         for (i, c) in self.consequents.iter().enumerate() {
             if i > 0 {

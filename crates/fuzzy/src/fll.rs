@@ -81,10 +81,18 @@ enum Section {
     Block,
 }
 
+/// A `#@ defuzzifier:` line: its line, the column of the weighted input's name and the name,
+/// and the weight.
+struct ExtLine {
+    line: usize,
+    input: Option<(usize, String)>,
+    weight: f64,
+}
+
 struct PendingOut {
     var: OutputVariable,
     std_def: Option<Defuzzifier>,
-    ext: Option<(usize, usize, Option<(usize, String)>, f64)>, // line, col, weight input (col, name), w
+    ext: Option<ExtLine>,
     line: usize,
     has_range: bool,
 }
@@ -229,7 +237,11 @@ pub fn read(text: &str) -> Result<Engine> {
                             return Err(err(line, cx, format!("expected 'weight', got '{x}'")))
                         }
                     }
-                    o.ext = Some((line, c, wi, w));
+                    o.ext = Some(ExtLine {
+                        line,
+                        input: wi,
+                        weight: w,
+                    });
                 }
                 _ => {
                     return Err(err(line, content_col, format!(
@@ -509,7 +521,11 @@ pub fn read(text: &str) -> Result<Engine> {
         let mut var = o.var;
         let std = o.std_def.unwrap_or_else(Defuzzifier::centroid);
         match o.ext {
-            Some((el, _, wi, w)) => {
+            Some(ExtLine {
+                line: el,
+                input: wi,
+                weight: w,
+            }) => {
                 let weight_input = match wi {
                     None => None,
                     Some((c, n)) => {

@@ -1,6 +1,6 @@
 //! The exact integral defuzzifiers against brute-force numerical integration of the same
 //! aggregated set, on random systems (properties) and hand cases.
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fuzzy::norm::{SNorm, TNorm};
 use fuzzy::{Defuzzifier, Engine, Term};

@@ -1,6 +1,6 @@
 //! FLL: write -> read is the identity (controllers and outputs), files in fuzzylite's own
 //! export style load, and malformed files fail with line and column.
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fuzzy::fll::{read, write};
 use fuzzy::{Engine, FuzzyError};

@@ -1,6 +1,6 @@
 //! The slip controllers (appendix C.11) against hand-computed values, against a transcription
 //! of `fuzzy_ctlr.c`, and the grasp-adjustment loop of §5.3.
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fuzzy::builder::slip_controller;
 use fuzzy::slip::{adjust_grasp, AdjustConfig, Finger, FingerError, SlipController, StopReason};

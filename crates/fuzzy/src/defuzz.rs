@@ -118,6 +118,7 @@ pub(crate) struct Piece {
 /// Reusable buffers of the exact integrator.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct DefuzzBuf {
+    pub(crate) acts: Vec<Activated>,
     pub(crate) bp: Vec<f64>,
     pub(crate) sub: Vec<f64>,
     pub(crate) ga: Vec<f64>,
@@ -129,6 +130,7 @@ impl DefuzzBuf {
     pub(crate) fn with_capacity(activated: usize) -> Self {
         let bp = 8 * activated + 8;
         DefuzzBuf {
+            acts: Vec::with_capacity(activated + 1),
             bp: Vec::with_capacity(bp),
             sub: Vec::with_capacity(activated * activated + 4),
             ga: Vec::with_capacity(activated + 1),
@@ -138,7 +140,8 @@ impl DefuzzBuf {
     }
 
     pub(crate) fn footprint(&self) -> usize {
-        self.bp.capacity()
+        self.acts.capacity()
+            + self.bp.capacity()
             + self.sub.capacity()
             + self.ga.capacity()
             + self.gb.capacity()
@@ -168,18 +171,17 @@ const GL_W: [f64; 8] = [
     0.101_228_536_290_376_26,
 ];
 
+/// The aggregated set of one output: its activated terms (already filtered to the output).
 struct Set<'a> {
     terms: &'a [Term],
     acts: &'a [Activated],
-    output: usize,
     agg: SNorm,
 }
 
 impl Set<'_> {
     #[inline]
-    fn each(&self) -> impl Iterator<Item = &Activated> + '_ {
-        let o = self.output;
-        self.acts.iter().filter(move |a| a.output == o)
+    fn each(&self) -> std::slice::Iter<'_, Activated> {
+        self.acts.iter()
     }
 
     #[inline]
@@ -221,35 +223,36 @@ fn linear_piece(x0: f64, x1: f64, f0: f64, f1: f64) -> Piece {
     }
 }
 
-/// Cut the aggregated set of `output` into smooth pieces over `[lo, hi]`.
+/// Cut the aggregated set into smooth pieces over `[lo, hi]`.
 fn build_pieces(
-    terms: &[Term],
-    acts: &[Activated],
-    output: usize,
-    agg: SNorm,
+    set: &Set<'_>,
     lo: f64,
     hi: f64,
-    buf: &mut DefuzzBuf,
+    bp: &mut Vec<f64>,
+    sub: &mut Vec<f64>,
+    ga: &mut Vec<f64>,
+    gb: &mut Vec<f64>,
+    pieces: &mut Vec<Piece>,
 ) {
-    let set = Set {
-        terms,
-        acts,
-        output,
-        agg,
-    };
-    let DefuzzBuf {
-        bp,
-        sub,
-        ga,
-        gb,
-        pieces,
-    } = buf;
+    let (terms, agg) = (set.terms, set.agg);
     bp.clear();
     pieces.clear();
-    bp.push(lo);
-    bp.push(hi);
     let mut linear = agg.preserves_linearity();
     let mut smooth_terms = true;
+    // the set is 0 outside the union of the activated terms' supports
+    let (mut slo, mut shi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for a in set.each() {
+        let Some(t) = terms.get(a.term) else { continue };
+        let (u, v) = t.shape.support();
+        slo = slo.min(u);
+        shi = shi.max(v);
+    }
+    let (lo, hi) = (lo.max(slo), hi.min(shi));
+    if !(lo < hi) {
+        return;
+    }
+    bp.push(lo);
+    bp.push(hi);
     for a in set.each() {
         let Some(t) = terms.get(a.term) else { continue };
         smooth_terms &= t.shape.is_piecewise_linear();
@@ -261,7 +264,7 @@ fn build_pieces(
     }
     linear &= smooth_terms;
     bp.retain(|&x| x >= lo && x <= hi);
-    bp.sort_unstable_by(f64::total_cmp);
+    sort_small(bp);
     let eps = 1e-12 * (hi - lo);
     bp.dedup_by(|b, a| (*b - *a).abs() <= eps);
 
@@ -304,7 +307,7 @@ fn build_pieces(
                 }
                 _ => {}
             }
-            sub.sort_unstable_by(f64::total_cmp);
+            sort_small(sub);
             let fold = |t: f64| {
                 ga.iter()
                     .zip(gb.iter())
@@ -400,8 +403,39 @@ pub(crate) fn defuzzify(
         return clipped_area_centroid(terms, acts, output, weight);
     }
     let (lo, hi) = range;
-    build_pieces(terms, acts, output, agg, lo, hi, buf);
-    let pieces = &buf.pieces;
+    let DefuzzBuf {
+        acts: mine,
+        bp,
+        sub,
+        ga,
+        gb,
+        pieces,
+    } = buf;
+    // this output's activations; under max aggregation one per (term, implication) suffices:
+    // max_r I(h_r, mu) = I(max_r h_r, mu) for min and product implication
+    mine.clear();
+    let merge = agg == SNorm::Maximum;
+    for a in acts.iter().filter(|a| a.output == output && a.degree > 0.0) {
+        let same = if merge
+            && matches!(a.implication, TNorm::Minimum | TNorm::AlgebraicProduct)
+        {
+            mine.iter_mut()
+                .find(|m| m.term == a.term && m.implication == a.implication)
+        } else {
+            None
+        };
+        match same {
+            Some(m) => m.degree = m.degree.max(a.degree),
+            None => mine.push(*a),
+        }
+    }
+    let set = Set {
+        terms,
+        acts: mine,
+        agg,
+    };
+    build_pieces(&set, lo, hi, bp, sub, ga, gb, pieces);
+    let pieces = &*pieces;
     let (area, moment) = pieces
         .iter()
         .fold((0.0, 0.0), |(a, m), p| (a + p.area, m + p.moment));
@@ -411,18 +445,25 @@ pub(crate) fn defuzzify(
             if area <= 0.0 {
                 return None;
             }
-            let set = Set {
-                terms,
-                acts,
-                output,
-                agg,
-            };
             bisector(pieces, &set, 0.5 * area)
         }
         Defuzzifier::MeanOfMaximum { .. }
         | Defuzzifier::SmallestOfMaximum { .. }
         | Defuzzifier::LargestOfMaximum { .. } => maxima(def, pieces),
         Defuzzifier::ClippedAreaCentroid { .. } => None,
+    }
+}
+
+/// Insertion sort: the breakpoint lists are short (tens), where this beats the general sort.
+fn sort_small(v: &mut [f64]) {
+    for i in 1..v.len() {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && v[j - 1] > x {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
     }
 }
 

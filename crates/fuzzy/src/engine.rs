@@ -83,6 +83,106 @@ pub struct Engine {
     inputs: Vec<InputVariable>,
     outputs: Vec<OutputVariable>,
     blocks: Vec<RuleBlock>,
+    compiled: Compiled,
+}
+
+/// Rules flattened for the hot loop (derived from `blocks`, rebuilt by [`Engine::new`]).
+/// A rule is "simple" when its antecedent is a left-nested conjunction of hedge-free
+/// propositions on enabled inputs: then its degree is a fold over membership indices.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct Compiled {
+    rules: Vec<CRule>,
+    props: Vec<u32>,
+    /// Per consequent (flat): membership index of the first proposition on the output's
+    /// weighted input (ClippedAreaCentroid), `u32::MAX` when none.
+    wmu: Vec<u32>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CRule {
+    simple: bool,
+    p0: u32,
+    p1: u32,
+    c0: u32,
+}
+
+fn simple_props(
+    e: &crate::rule::Expr,
+    offsets: &[usize],
+    enabled: &[bool],
+    out: &mut Vec<u32>,
+) -> bool {
+    use crate::rule::Expr;
+    match e {
+        Expr::Prop(p) => match p.term {
+            Some(t) if p.hedges.is_empty() && enabled.get(p.variable).copied().unwrap_or(false) => {
+                out.push((offsets[p.variable] + t) as u32);
+                true
+            }
+            _ => false,
+        },
+        Expr::And(a, b) => {
+            matches!(**b, Expr::Prop(_))
+                && simple_props(a, offsets, enabled, out)
+                && simple_props(b, offsets, enabled, out)
+        }
+        Expr::Or(..) => false,
+    }
+}
+
+fn compile(
+    inputs: &[InputVariable],
+    outputs: &[OutputVariable],
+    blocks: &[RuleBlock],
+) -> Compiled {
+    let mut offsets = Vec::with_capacity(inputs.len());
+    let mut o = 0;
+    for v in inputs {
+        offsets.push(o);
+        o += v.terms.len();
+    }
+    let enabled: Vec<bool> = inputs.iter().map(|v| v.enabled).collect();
+    let mut c = Compiled::default();
+    let mut tmp = Vec::new();
+    for b in blocks {
+        for r in &b.rules {
+            tmp.clear();
+            let simple = simple_props(&r.antecedent, &offsets, &enabled, &mut tmp);
+            let p0 = c.props.len() as u32;
+            if simple {
+                c.props.extend_from_slice(&tmp);
+            }
+            let c0 = c.wmu.len() as u32;
+            for cons in &r.consequents {
+                let mut w = u32::MAX;
+                if let Some(OutputVariable {
+                    defuzzifier:
+                        Defuzzifier::ClippedAreaCentroid {
+                            weight_input: Some(wi),
+                            ..
+                        },
+                    ..
+                }) = outputs.get(cons.variable)
+                {
+                    let mut found = None;
+                    r.antecedent.for_each_prop(&mut |p| {
+                        if found.is_none() && p.variable == *wi {
+                            found = p.term.map(|t| (offsets[p.variable] + t) as u32);
+                        }
+                    });
+                    w = found.unwrap_or(u32::MAX);
+                }
+                c.wmu.push(w);
+            }
+            c.rules.push(CRule {
+                simple,
+                p0,
+                p1: c.props.len() as u32,
+                c0,
+            });
+        }
+    }
+    c
 }
 
 /// One rule that fired in the last evaluation.
@@ -187,6 +287,7 @@ impl Engine {
             inputs,
             outputs,
             blocks,
+            compiled: Compiled::default(),
         };
         // one representation per meaning, so that FLL write -> read is the identity
         for o in &mut e.outputs {
@@ -212,6 +313,7 @@ impl Engine {
             }
         }
         e.validate()?;
+        e.compiled = compile(&e.inputs, &e.outputs, &e.blocks);
         Ok(e)
     }
 
@@ -414,6 +516,7 @@ impl Engine {
             o.defuzzifier = d;
         }
         e.validate()?;
+        e.compiled = compile(&e.inputs, &e.outputs, &e.blocks);
         Ok(e)
     }
 
@@ -501,39 +604,59 @@ impl Engine {
         }
         scratch.activated.clear();
         let mut flat = 0;
+        let mu = &scratch.mu;
         for b in &self.blocks {
             let conj = b.conjunction.unwrap_or(crate::norm::TNorm::Minimum);
             let disj = b.disjunction.unwrap_or(SNorm::Maximum);
             for r in &b.rules {
-                let raw = if b.enabled {
-                    r.antecedent
-                        .degree(&scratch.mu, &scratch.offsets, &scratch.enabled, conj, disj)
-                } else {
+                let cr = self.compiled.rules[flat];
+                let raw = if !b.enabled {
                     0.0
+                } else if cr.simple {
+                    let ps = &self.compiled.props[cr.p0 as usize..cr.p1 as usize];
+                    let mut d = mu[ps[0] as usize];
+                    for &k in &ps[1..] {
+                        d = conj.apply(d, mu[k as usize]);
+                    }
+                    d
+                } else {
+                    r.antecedent
+                        .degree(mu, &scratch.offsets, &scratch.enabled, conj, disj)
                 };
                 let degree = r.weight * raw;
                 scratch.degrees[flat] = degree;
                 if degree > 0.0 {
-                    for c in &r.consequents {
+                    for (ci, c) in r.consequents.iter().enumerate() {
                         let Some(term) = c.term else { continue };
-                        let d = c.hedge(degree);
+                        let d = if c.hedges.is_empty() {
+                            degree
+                        } else {
+                            c.hedge(degree)
+                        };
                         if d <= 0.0 {
                             continue;
                         }
-                        let weighted = match self.outputs.get(c.variable).map(|o| &o.defuzzifier) {
-                            Some(Defuzzifier::ClippedAreaCentroid {
-                                weight_input: Some(wi),
-                                ..
-                            }) => {
-                                r.antecedent.prop_value(
-                                    *wi,
-                                    &scratch.mu,
-                                    &scratch.offsets,
-                                    &scratch.enabled,
-                                ) == Some(raw)
-                            }
-                            _ => false,
-                        };
+                        let w = self.compiled.wmu[cr.c0 as usize + ci];
+                        // appendix C.11: `if (implication == mu_force)`
+                        let weighted = w != u32::MAX
+                            && if cr.simple {
+                                mu[w as usize] == raw
+                            } else {
+                                match self.outputs.get(c.variable).map(|o| &o.defuzzifier) {
+                                    Some(Defuzzifier::ClippedAreaCentroid {
+                                        weight_input: Some(wi),
+                                        ..
+                                    }) => {
+                                        r.antecedent.prop_value(
+                                            *wi,
+                                            mu,
+                                            &scratch.offsets,
+                                            &scratch.enabled,
+                                        ) == Some(raw)
+                                    }
+                                    _ => false,
+                                }
+                            };
                         scratch.activated.push(Activated {
                             output: c.variable,
                             term,

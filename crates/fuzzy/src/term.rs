@@ -221,6 +221,33 @@ impl Shape {
         !matches!(self, Shape::Gaussian { .. })
     }
 
+    /// An interval outside which the membership is 0 (possibly infinite).
+    pub fn support(&self) -> (f64, f64) {
+        const INF: f64 = f64::INFINITY;
+        match *self {
+            Shape::Triangle { a, c, .. } => (a, c),
+            Shape::Trapezoid { a, d, .. } => (a, d),
+            Shape::Ramp { start, end } => {
+                if start < end {
+                    (start, INF)
+                } else if start > end {
+                    (-INF, start)
+                } else {
+                    (start, start)
+                }
+            }
+            Shape::Rectangle { start, end } => (start, end),
+            Shape::Gaussian { .. } => (-INF, INF),
+            Shape::Discrete(ref xy) => match (xy.first(), xy.last()) {
+                (Some(f), Some(l)) => (
+                    if f.1 == 0.0 { f.0 } else { -INF },
+                    if l.1 == 0.0 { l.0 } else { INF },
+                ),
+                _ => (0.0, 0.0),
+            },
+        }
+    }
+
     /// Push the abscissae where the membership has a kink or jump (finite ones only).
     pub fn kinks(&self, out: &mut Vec<f64>) {
         let mut push = |v: f64| {

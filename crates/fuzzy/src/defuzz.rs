@@ -133,7 +133,7 @@ impl DefuzzBuf {
             acts: Vec::with_capacity(activated + 1),
             bp: Vec::with_capacity(bp),
             sub: Vec::with_capacity(activated * activated + 4),
-            ga: Vec::with_capacity(activated + 1),
+            ga: Vec::with_capacity(bp * (activated + 1)),
             gb: Vec::with_capacity(activated + 1),
             pieces: Vec::with_capacity(bp * (activated + 2) + 16 * 16),
         }
@@ -248,7 +248,7 @@ fn build_pieces(
         shi = shi.max(v);
     }
     let (lo, hi) = (lo.max(slo), hi.min(shi));
-    if !(lo < hi) {
+    if lo >= hi || lo.is_nan() || hi.is_nan() {
         return;
     }
     bp.push(lo);
@@ -268,12 +268,31 @@ fn build_pieces(
     let eps = 1e-12 * (hi - lo);
     bp.dedup_by(|b, a| (*b - *a).abs() <= eps);
 
+    let n_act = set.acts.len();
+    // continuous sets: evaluate every activated set once at every breakpoint
+    let continuous = linear
+        && set
+            .each()
+            .all(|a| terms.get(a.term).is_some_and(|t| t.shape.is_continuous()));
+    if continuous {
+        ga.clear();
+        for &x in bp.iter() {
+            for act in set.each() {
+                ga.push(set.implied(act, x));
+            }
+        }
+    }
     for w in 0..bp.len().saturating_sub(1) {
         let (a, b) = (bp[w], bp[w + 1]);
         if b <= a {
             continue;
         }
-        if linear {
+        if continuous {
+            let (va, vb) = ga.split_at(n_act * (w + 1));
+            let va = &va[n_act * w..];
+            let vb = &vb[..n_act];
+            linear_interval(a, b, va, vb, agg, sub, pieces);
+        } else if linear {
             // every activated set is linear on [a, b]: get its end values from two interior
             // points (robust to jumps at the ends), then cut where the fold has kinks.
             let l = b - a;
@@ -285,43 +304,7 @@ fn build_pieces(
                 ga.push(1.5 * v1 - 0.5 * v3);
                 gb.push(1.5 * v3 - 0.5 * v1);
             }
-            sub.clear();
-            sub.push(0.0);
-            sub.push(1.0);
-            match agg {
-                SNorm::Maximum => {
-                    for i in 0..ga.len() {
-                        for j in i + 1..ga.len() {
-                            let (da, db) = (ga[i] - ga[j], gb[i] - gb[j]);
-                            if da * db < 0.0 {
-                                sub.push(da / (da - db));
-                            }
-                        }
-                    }
-                }
-                SNorm::BoundedSum => {
-                    let (sa, sb) = (ga.iter().sum::<f64>() - 1.0, gb.iter().sum::<f64>() - 1.0);
-                    if sa * sb < 0.0 {
-                        sub.push(sa / (sa - sb));
-                    }
-                }
-                _ => {}
-            }
-            sort_small(sub);
-            let fold = |t: f64| {
-                ga.iter()
-                    .zip(gb.iter())
-                    .fold(0.0, |acc, (&u, &v)| agg.apply(acc, u + (v - u) * t))
-            };
-            for k in 0..sub.len() - 1 {
-                let (t0, t1) = (sub[k], sub[k + 1]);
-                if t1 <= t0 {
-                    continue;
-                }
-                let (x0, x1) = (a + l * t0, a + l * t1);
-                let (f0, f1) = (fold(t0).max(0.0), fold(t1).max(0.0));
-                pieces.push(linear_piece(x0, x1, f0, f1));
-            }
+            linear_interval(a, b, ga, gb, agg, sub, pieces);
         } else {
             let n = if smooth_terms { 4 } else { 16 };
             let step = (b - a) / n as f64;
@@ -331,7 +314,7 @@ fn build_pieces(
                 let mut cuts = [x0, x1, x1];
                 let mut m = 2;
                 if agg == SNorm::Maximum {
-                    if let Some(xc) = crossing(&set, x0, x1) {
+                    if let Some(xc) = crossing(set, x0, x1) {
                         cuts = [x0, xc, x1];
                         m = 3;
                     }
@@ -354,6 +337,61 @@ fn build_pieces(
                 }
             }
         }
+    }
+}
+
+/// One interval on which every activated set is linear, with end values `ga`, `gb`: cut it
+/// where the aggregation has kinks (two sets cross under max, the sum reaches 1 under the
+/// bounded sum) and integrate each linear part exactly.
+fn linear_interval(
+    a: f64,
+    b: f64,
+    ga: &[f64],
+    gb: &[f64],
+    agg: SNorm,
+    sub: &mut Vec<f64>,
+    pieces: &mut Vec<Piece>,
+) {
+    if ga.iter().chain(gb).all(|&v| v <= 0.0) {
+        return; // nothing here
+    }
+    let l = b - a;
+    sub.clear();
+    sub.push(0.0);
+    sub.push(1.0);
+    match agg {
+        SNorm::Maximum => {
+            for i in 0..ga.len() {
+                for j in i + 1..ga.len() {
+                    let (da, db) = (ga[i] - ga[j], gb[i] - gb[j]);
+                    if da * db < 0.0 {
+                        sub.push(da / (da - db));
+                    }
+                }
+            }
+        }
+        SNorm::BoundedSum => {
+            let (sa, sb) = (ga.iter().sum::<f64>() - 1.0, gb.iter().sum::<f64>() - 1.0);
+            if sa * sb < 0.0 {
+                sub.push(sa / (sa - sb));
+            }
+        }
+        _ => {}
+    }
+    sort_small(sub);
+    let fold = |t: f64| {
+        ga.iter()
+            .zip(gb.iter())
+            .fold(0.0, |acc, (&u, &v)| agg.apply(acc, u + (v - u) * t))
+    };
+    for k in 0..sub.len() - 1 {
+        let (t0, t1) = (sub[k], sub[k + 1]);
+        if t1 <= t0 {
+            continue;
+        }
+        let (x0, x1) = (a + l * t0, a + l * t1);
+        let (f0, f1) = (fold(t0).max(0.0), fold(t1).max(0.0));
+        pieces.push(linear_piece(x0, x1, f0, f1));
     }
 }
 
@@ -416,9 +454,7 @@ pub(crate) fn defuzzify(
     mine.clear();
     let merge = agg == SNorm::Maximum;
     for a in acts.iter().filter(|a| a.output == output && a.degree > 0.0) {
-        let same = if merge
-            && matches!(a.implication, TNorm::Minimum | TNorm::AlgebraicProduct)
-        {
+        let same = if merge && matches!(a.implication, TNorm::Minimum | TNorm::AlgebraicProduct) {
             mine.iter_mut()
                 .find(|m| m.term == a.term && m.implication == a.implication)
         } else {

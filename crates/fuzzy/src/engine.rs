@@ -93,17 +93,40 @@ pub struct Engine {
 struct Compiled {
     rules: Vec<CRule>,
     props: Vec<u32>,
-    /// Per consequent (flat): membership index of the first proposition on the output's
-    /// weighted input (ClippedAreaCentroid), `u32::MAX` when none.
-    wmu: Vec<u32>,
+    cons: Vec<CCons>,
+    /// Simple rules indexed by their first proposition's membership (CSR): a conjunction is
+    /// 0 when any operand is 0 (T(0, x) = 0 for every T-norm), so only rules whose first
+    /// membership is positive need evaluating.
+    by_first_start: Vec<u32>,
+    by_first: Vec<u32>,
+    /// Rules that are always evaluated (not simple).
+    always: Vec<u32>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct CRule {
+    block: u32,
+    rule: u32,
+    enabled: bool,
     simple: bool,
+    conj: crate::norm::TNorm,
+    disj: SNorm,
+    implication: crate::norm::TNorm,
+    weight: f64,
     p0: u32,
     p1: u32,
     c0: u32,
+    c1: u32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CCons {
+    output: u32,
+    term: u32,
+    /// Membership index of the first proposition on the output's weighted input
+    /// (ClippedAreaCentroid), `u32::MAX` when none.
+    wmu: u32,
+    hedged: bool,
 }
 
 fn simple_props(
@@ -130,11 +153,7 @@ fn simple_props(
     }
 }
 
-fn compile(
-    inputs: &[InputVariable],
-    outputs: &[OutputVariable],
-    blocks: &[RuleBlock],
-) -> Compiled {
+fn compile(inputs: &[InputVariable], outputs: &[OutputVariable], blocks: &[RuleBlock]) -> Compiled {
     let mut offsets = Vec::with_capacity(inputs.len());
     let mut o = 0;
     for v in inputs {
@@ -144,15 +163,15 @@ fn compile(
     let enabled: Vec<bool> = inputs.iter().map(|v| v.enabled).collect();
     let mut c = Compiled::default();
     let mut tmp = Vec::new();
-    for b in blocks {
-        for r in &b.rules {
+    for (bi, b) in blocks.iter().enumerate() {
+        for (ri, r) in b.rules.iter().enumerate() {
             tmp.clear();
             let simple = simple_props(&r.antecedent, &offsets, &enabled, &mut tmp);
             let p0 = c.props.len() as u32;
             if simple {
                 c.props.extend_from_slice(&tmp);
             }
-            let c0 = c.wmu.len() as u32;
+            let c0 = c.cons.len() as u32;
             for cons in &r.consequents {
                 let mut w = u32::MAX;
                 if let Some(OutputVariable {
@@ -172,16 +191,52 @@ fn compile(
                     });
                     w = found.unwrap_or(u32::MAX);
                 }
-                c.wmu.push(w);
+                c.cons.push(CCons {
+                    output: cons.variable as u32,
+                    term: cons.term.map_or(u32::MAX, |t| t as u32),
+                    wmu: w,
+                    hedged: !cons.hedges.is_empty(),
+                });
+            }
+            if !simple || tmp.is_empty() {
+                c.always.push(c.rules.len() as u32);
             }
             c.rules.push(CRule {
+                block: bi as u32,
+                rule: ri as u32,
+                enabled: b.enabled,
                 simple,
+                conj: b.conjunction.unwrap_or(crate::norm::TNorm::Minimum),
+                disj: b.disjunction.unwrap_or(SNorm::Maximum),
+                implication: b.implication,
+                weight: r.weight,
                 p0,
                 p1: c.props.len() as u32,
                 c0,
+                c1: c.cons.len() as u32,
             });
         }
     }
+    let nmu = o;
+    let mut count = vec![0u32; nmu + 1];
+    for r in &c.rules {
+        if r.simple && r.p1 > r.p0 {
+            count[c.props[r.p0 as usize] as usize + 1] += 1;
+        }
+    }
+    for k in 0..nmu {
+        count[k + 1] += count[k];
+    }
+    let mut fill = count.clone();
+    c.by_first = vec![0; count[nmu] as usize];
+    for (ri, r) in c.rules.iter().enumerate() {
+        if r.simple && r.p1 > r.p0 {
+            let k = c.props[r.p0 as usize] as usize;
+            c.by_first[fill[k] as usize] = ri as u32;
+            fill[k] += 1;
+        }
+    }
+    c.by_first_start = count;
     c
 }
 
@@ -207,6 +262,7 @@ pub struct Scratch {
     enabled: Vec<bool>,
     degrees: Vec<f64>,
     activated: Vec<Activated>,
+    candidates: Vec<u32>,
     outputs: Vec<f64>,
     previous: Vec<f64>,
     buf: DefuzzBuf,
@@ -222,6 +278,7 @@ impl Scratch {
             + self.enabled.capacity()
             + self.degrees.capacity()
             + self.activated.capacity()
+            + self.candidates.capacity()
             + self.outputs.capacity()
             + self.previous.capacity()
             + self.buf.footprint()
@@ -561,6 +618,7 @@ impl Engine {
             enabled: self.inputs.iter().map(|v| v.enabled).collect(),
             degrees: vec![0.0; nrules],
             activated: Vec::with_capacity(nact),
+            candidates: Vec::with_capacity(nrules),
             outputs: vec![0.0; self.outputs.len()],
             previous: vec![f64::NAN; self.outputs.len()],
             buf: DefuzzBuf::with_capacity(nact),
@@ -603,71 +661,83 @@ impl Engine {
             }
         }
         scratch.activated.clear();
-        let mut flat = 0;
+        scratch.degrees.iter_mut().for_each(|d| *d = 0.0);
+        let cand = &mut scratch.candidates;
+        cand.clear();
+        cand.extend_from_slice(&self.compiled.always);
+        let csr = &self.compiled.by_first_start;
+        for (k, &m) in scratch.mu.iter().enumerate() {
+            if m > 0.0 {
+                let (a, b) = (csr[k] as usize, csr[k + 1] as usize);
+                cand.extend_from_slice(&self.compiled.by_first[a..b]);
+            }
+        }
+        // rule order, as fuzzylite fires them
+        for i in 1..cand.len() {
+            let x = cand[i];
+            let mut j = i;
+            while j > 0 && cand[j - 1] > x {
+                cand[j] = cand[j - 1];
+                j -= 1;
+            }
+            cand[j] = x;
+        }
         let mu = &scratch.mu;
-        for b in &self.blocks {
-            let conj = b.conjunction.unwrap_or(crate::norm::TNorm::Minimum);
-            let disj = b.disjunction.unwrap_or(SNorm::Maximum);
-            for r in &b.rules {
-                let cr = self.compiled.rules[flat];
-                let raw = if !b.enabled {
-                    0.0
-                } else if cr.simple {
-                    let ps = &self.compiled.props[cr.p0 as usize..cr.p1 as usize];
-                    let mut d = mu[ps[0] as usize];
-                    for &k in &ps[1..] {
-                        d = conj.apply(d, mu[k as usize]);
-                    }
-                    d
-                } else {
-                    r.antecedent
-                        .degree(mu, &scratch.offsets, &scratch.enabled, conj, disj)
-                };
-                let degree = r.weight * raw;
-                scratch.degrees[flat] = degree;
-                if degree > 0.0 {
-                    for (ci, c) in r.consequents.iter().enumerate() {
-                        let Some(term) = c.term else { continue };
-                        let d = if c.hedges.is_empty() {
-                            degree
-                        } else {
-                            c.hedge(degree)
-                        };
-                        if d <= 0.0 {
-                            continue;
-                        }
-                        let w = self.compiled.wmu[cr.c0 as usize + ci];
-                        // appendix C.11: `if (implication == mu_force)`
-                        let weighted = w != u32::MAX
-                            && if cr.simple {
-                                mu[w as usize] == raw
-                            } else {
-                                match self.outputs.get(c.variable).map(|o| &o.defuzzifier) {
-                                    Some(Defuzzifier::ClippedAreaCentroid {
-                                        weight_input: Some(wi),
-                                        ..
-                                    }) => {
-                                        r.antecedent.prop_value(
-                                            *wi,
-                                            mu,
-                                            &scratch.offsets,
-                                            &scratch.enabled,
-                                        ) == Some(raw)
-                                    }
-                                    _ => false,
-                                }
-                            };
-                        scratch.activated.push(Activated {
-                            output: c.variable,
-                            term,
-                            degree: d,
-                            implication: b.implication,
-                            rule: flat,
-                            weighted,
-                        });
-                    }
+        for &flat in scratch.candidates.iter() {
+            let flat = flat as usize;
+            let cr = &self.compiled.rules[flat];
+            let raw = if !cr.enabled {
+                0.0
+            } else if cr.simple {
+                let ps = &self.compiled.props[cr.p0 as usize..cr.p1 as usize];
+                let mut d = 1.0;
+                for &k in ps {
+                    d = cr.conj.apply(d, mu[k as usize]);
                 }
-                flat += 1;
+                d
+            } else {
+                self.rule(cr).map_or(0.0, |r| {
+                    r.antecedent
+                        .degree(mu, &scratch.offsets, &scratch.enabled, cr.conj, cr.disj)
+                })
+            };
+            let degree = cr.weight * raw;
+            scratch.degrees[flat] = degree;
+            if degree <= 0.0 {
+                continue;
+            }
+            for (ci, cc) in self.compiled.cons[cr.c0 as usize..cr.c1 as usize]
+                .iter()
+                .enumerate()
+            {
+                if cc.term == u32::MAX {
+                    continue;
+                }
+                let d = if cc.hedged {
+                    self.rule(cr)
+                        .and_then(|r| r.consequents.get(ci))
+                        .map_or(degree, |c| c.hedge(degree))
+                } else {
+                    degree
+                };
+                if d <= 0.0 {
+                    continue;
+                }
+                // appendix C.11: `if (implication == mu_force)`
+                let weighted = cc.wmu != u32::MAX
+                    && if cr.simple {
+                        mu[cc.wmu as usize] == raw
+                    } else {
+                        self.weighted_prop(cr, cc, mu, scratch) == Some(raw)
+                    };
+                scratch.activated.push(Activated {
+                    output: cc.output as usize,
+                    term: cc.term as usize,
+                    degree: d,
+                    implication: cr.implication,
+                    rule: flat,
+                    weighted,
+                });
             }
         }
         for (o, v) in self.outputs.iter().enumerate() {
@@ -708,6 +778,25 @@ impl Engine {
             scratch.previous[o] = value;
         }
         Ok(&scratch.outputs)
+    }
+
+    fn rule(&self, cr: &CRule) -> Option<&crate::rule::Rule> {
+        self.blocks
+            .get(cr.block as usize)
+            .and_then(|b| b.rules.get(cr.rule as usize))
+    }
+
+    fn weighted_prop(&self, cr: &CRule, cc: &CCons, mu: &[f64], scratch: &Scratch) -> Option<f64> {
+        let wi = match self.outputs.get(cc.output as usize).map(|o| &o.defuzzifier) {
+            Some(Defuzzifier::ClippedAreaCentroid {
+                weight_input: Some(wi),
+                ..
+            }) => *wi,
+            _ => return None,
+        };
+        self.rule(cr)?
+            .antecedent
+            .prop_value(wi, mu, &scratch.offsets, &scratch.enabled)
     }
 
     /// Evaluate with named inputs (allocates; for tools and tests).

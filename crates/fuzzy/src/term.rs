@@ -221,6 +221,18 @@ impl Shape {
         !matches!(self, Shape::Gaussian { .. })
     }
 
+    /// True when the membership has no jumps.
+    pub fn is_continuous(&self) -> bool {
+        const INF: f64 = f64::INFINITY;
+        match *self {
+            Shape::Triangle { a, b, c } => (a < b || a == -INF) && (b < c || c == INF),
+            Shape::Trapezoid { a, b, c, d } => (a < b || a == -INF) && (c < d || d == INF),
+            Shape::Ramp { .. } | Shape::Gaussian { .. } => true,
+            Shape::Rectangle { start, end } => start == -INF && end == INF,
+            Shape::Discrete(ref xy) => xy.windows(2).all(|w| w[0].0 < w[1].0),
+        }
+    }
+
     /// An interval outside which the membership is 0 (possibly infinite).
     pub fn support(&self) -> (f64, f64) {
         const INF: f64 = f64::INFINITY;

@@ -5,6 +5,7 @@
 
 mod cmd;
 mod error;
+mod plot;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
@@ -22,12 +23,15 @@ struct Cli {
 enum Command {
     /// Run the default suite and write the report (the README's main command).
     Run(cmd::run::Args),
+    /// Evaluate a fuzzy controller (slip-ball, slip-cube or an .fll file).
+    Fuzzy(cmd::fuzzy::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),
+        Command::Fuzzy(args) => cmd::fuzzy::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

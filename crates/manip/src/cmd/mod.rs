@@ -1,5 +1,6 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(&Args)`.
 
+pub mod fuzzy;
 pub mod run;
 
 use crate::error::CliError;

@@ -4,6 +4,17 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// One line series of a panel.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// Data points.
+    pub points: Vec<(f64, f64)>,
+    /// Stroke colour.
+    pub colour: String,
+}
+
 /// An SVG document being drawn.
 #[derive(Debug, Clone)]
 pub struct Svg {
@@ -53,7 +64,11 @@ pub const PALETTE: [&str; 8] = [
 
 /// Diverging blue–white–red colour for t in [0, 1].
 pub fn diverging(t: f64) -> String {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
     let (r, g, b) = if t < 0.5 {
         let s = t / 0.5;
         (
@@ -150,20 +165,28 @@ impl Svg {
         );
     }
 
-    /// A line panel: each series is (label, data points, colour); labels form a legend.
+    /// A line panel; the series' labels form a legend.
     pub fn line_panel(
         &mut self,
         f: &Frame,
         title: &str,
         xlabel: &str,
         ylabel: &str,
-        series: &[(String, Vec<(f64, f64)>, String)],
+        series: &[Series],
     ) {
         self.axes(f, title, xlabel, ylabel);
-        for (i, (label, pts, colour)) in series.iter().enumerate() {
+        for (
+            i,
+            Series {
+                label,
+                points: pts,
+                colour,
+            },
+        ) in series.iter().enumerate()
+        {
             let page: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| f.map(x, y)).collect();
             self.polyline(&page, colour, 1.6);
-            let lx = f.x + 6.0 + 42.0 * i as f64;
+            let lx = f.x + 6.0 + 48.0 * i as f64;
             self.polyline(&[(lx, f.y + 10.0), (lx + 12.0, f.y + 10.0)], colour, 2.0);
             self.text(lx + 14.0, f.y + 13.5, 9.0, "start", label);
         }
@@ -201,12 +224,24 @@ impl Svg {
         for k in 0..n {
             let t = k as f64 / n as f64;
             let y = f.y + f.h - (k + 1) as f64 * f.h / n as f64;
-            self.rect(bx, y, bw, f.h / n as f64 + 0.3, &diverging(t + 0.5 / n as f64));
+            self.rect(
+                bx,
+                y,
+                bw,
+                f.h / n as f64 + 0.3,
+                &diverging(t + 0.5 / n as f64),
+            );
         }
         for k in 0..=4 {
             let t = k as f64 / 4.0;
             let y = f.y + f.h - t * f.h;
-            self.text(bx + bw + 4.0, y + 3.5, 10.0, "start", &tick_label(zr.0 + t * (zr.1 - zr.0)));
+            self.text(
+                bx + bw + 4.0,
+                y + 3.5,
+                10.0,
+                "start",
+                &tick_label(zr.0 + t * (zr.1 - zr.0)),
+            );
         }
         self.text(bx + bw / 2.0, f.y - 6.0, 11.0, "middle", zlabel);
     }

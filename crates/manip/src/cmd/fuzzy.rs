@@ -2,7 +2,7 @@
 //! another defuzzifier, and draw its control surface and membership functions (Fig 5.8).
 
 use crate::error::CliError;
-use crate::plot::{write_atomic, Frame, Svg, PALETTE};
+use crate::plot::{write_atomic, Frame, Series, Svg, PALETTE};
 use fuzzy::{Defuzzifier, Engine};
 use serde_json::{json, Map, Value};
 use std::path::PathBuf;
@@ -16,6 +16,9 @@ pub struct Args {
     /// An input value as NAME=VALUE; give one per input variable.
     #[arg(long = "input", value_name = "NAME=VALUE")]
     pub inputs: Vec<String>,
+    /// All input values in the controller's order, comma-separated (instead of --input).
+    #[arg(long, value_name = "V1,..,VN", conflicts_with = "inputs")]
+    pub at: Option<String>,
     /// Print one JSON document: {"outputs": {"dx": v}, "fired": [...]}.
     #[arg(long)]
     pub json: bool,
@@ -93,7 +96,21 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .with_defuzzifier(&def)
             .map_err(|e| CliError::input(format!("--defuzzifier {d}: {e}")))?;
     }
-    let values = parse_inputs(&engine, &args.inputs)?;
+    let values = match &args.at {
+        Some(list) => {
+            let v = crate::cmd::parse_list("--at", list)?;
+            if v.len() != engine.inputs().len() {
+                return Err(CliError::input(format!(
+                    "--at: '{}' takes {} values, got {}",
+                    engine.name(),
+                    engine.inputs().len(),
+                    v.len()
+                )));
+            }
+            v.into_iter().map(Some).collect()
+        }
+        None => parse_inputs(&engine, &args.inputs)?,
+    };
     let mut doc = Map::new();
     let all_given = values.iter().all(|v| v.is_some());
     if all_given || args.surface.is_none() {
@@ -201,7 +218,7 @@ fn surface_svg(e: &Engine, values: &[Option<f64>], grid: usize) -> Result<String
             xr: *r,
             yr: (0.0, 1.05),
         };
-        let series: Vec<(String, Vec<(f64, f64)>, String)> = terms
+        let series: Vec<Series> = terms
             .iter()
             .enumerate()
             .map(|(i, t)| {
@@ -211,7 +228,11 @@ fn surface_svg(e: &Engine, values: &[Option<f64>], grid: usize) -> Result<String
                         (x, t.membership(x))
                     })
                     .collect();
-                (t.name.clone(), pts, PALETTE[i % PALETTE.len()].to_string())
+                Series {
+                    label: t.name.clone(),
+                    points: pts,
+                    colour: PALETTE[i % PALETTE.len()].to_string(),
+                }
             })
             .collect();
         svg.line_panel(&f, name, name, "membership", &series);

@@ -257,9 +257,11 @@ fn build_pieces(
         let Some(t) = terms.get(a.term) else { continue };
         smooth_terms &= t.shape.is_piecewise_linear();
         linear &= matches!(a.implication, TNorm::Minimum | TNorm::AlgebraicProduct);
-        t.shape.kinks(bp);
         if a.implication == TNorm::Minimum && t.height > 0.0 {
+            t.shape.kinks_clipped(a.degree / t.height, bp);
             t.shape.level_crossings(a.degree / t.height, bp);
+        } else {
+            t.shape.kinks(bp);
         }
     }
     linear &= smooth_terms;

@@ -672,16 +672,6 @@ impl Engine {
                 cand.extend_from_slice(&self.compiled.by_first[a..b]);
             }
         }
-        // rule order, as fuzzylite fires them
-        for i in 1..cand.len() {
-            let x = cand[i];
-            let mut j = i;
-            while j > 0 && cand[j - 1] > x {
-                cand[j] = cand[j - 1];
-                j -= 1;
-            }
-            cand[j] = x;
-        }
         let mu = &scratch.mu;
         for &flat in scratch.candidates.iter() {
             let flat = flat as usize;

@@ -288,6 +288,32 @@ impl Shape {
         }
     }
 
+    /// Kinks of the set clipped at `level` (height 1): those of [`Shape::kinks`] that are not
+    /// inside the flat top the clip makes (the clip corners come from
+    /// [`Shape::level_crossings`]).
+    pub fn kinks_clipped(&self, level: f64, out: &mut Vec<f64>) {
+        if level >= 1.0 {
+            return self.kinks(out);
+        }
+        let mut push = |v: f64| {
+            if v.is_finite() {
+                out.push(v)
+            }
+        };
+        match *self {
+            Shape::Triangle { a, c, .. } => {
+                push(a);
+                push(c)
+            }
+            Shape::Trapezoid { a, d, .. } => {
+                push(a);
+                push(d)
+            }
+            Shape::Ramp { start, .. } => push(start),
+            _ => self.kinks(out),
+        }
+    }
+
     /// Push the abscissae where the membership (height 1) crosses `level` in (0, 1): the corners
     /// of a set clipped at that level (min implication).
     pub fn level_crossings(&self, level: f64, out: &mut Vec<f64>) {

@@ -100,6 +100,10 @@ def main():
         # half-way points
         pts = [(fr[0] + (fr[1] - fr[0]) * i / (n - 1), xr[0] + (xr[1] - xr[0]) * j / (n - 1))
                for i in range(n) for j in range(n)]
+        # and points off that lattice, where clip levels are not multiples of 1/8 and the
+        # peers' samples miss the set's corners
+        rng = np.random.default_rng(6)
+        pts += [(float(rng.uniform(*fr)), float(rng.uniform(*xr))) for _ in range(2 * n * n // 3)]
         for defuzz in ("centroid", "bisector", "mom"):
             mine = [ours(a.manip, name, f, x, defuzz) for f, x in pts]
             for res in (100, 1000, 10000):

@@ -382,10 +382,18 @@ fn linear_interval(
     }
     sort_small(sub);
     let fold = |t: f64| {
-        ga.iter()
-            .zip(gb.iter())
-            .fold(0.0, |acc, (&u, &v)| agg.apply(acc, u + (v - u) * t))
+        let it = ga.iter().zip(gb.iter()).map(|(&u, &v)| u + (v - u) * t);
+        match agg {
+            SNorm::Maximum => it.fold(0.0, f64::max),
+            SNorm::UnboundedSum => it.sum(),
+            _ => it.fold(0.0, |acc, g| agg.apply(acc, g)),
+        }
     };
+    if sub.len() == 2 {
+        // no kink inside: one linear piece
+        pieces.push(linear_piece(a, b, fold(0.0).max(0.0), fold(1.0).max(0.0)));
+        return;
+    }
     for k in 0..sub.len() - 1 {
         let (t0, t1) = (sub[k], sub[k + 1]);
         if t1 <= t0 {

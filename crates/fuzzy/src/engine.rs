@@ -664,12 +664,18 @@ impl Engine {
         scratch.degrees.iter_mut().for_each(|d| *d = 0.0);
         let cand = &mut scratch.candidates;
         cand.clear();
-        cand.extend_from_slice(&self.compiled.always);
+        // (element-wise pushes: these slices are a handful long, where a memmove call costs
+        // more than the copy)
+        for &r in &self.compiled.always {
+            cand.push(r);
+        }
         let csr = &self.compiled.by_first_start;
         for (k, &m) in scratch.mu.iter().enumerate() {
             if m > 0.0 {
                 let (a, b) = (csr[k] as usize, csr[k + 1] as usize);
-                cand.extend_from_slice(&self.compiled.by_first[a..b]);
+                for &r in &self.compiled.by_first[a..b] {
+                    cand.push(r);
+                }
             }
         }
         let mu = &scratch.mu;

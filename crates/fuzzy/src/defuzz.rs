@@ -127,15 +127,26 @@ pub(crate) struct DefuzzBuf {
 }
 
 impl DefuzzBuf {
-    pub(crate) fn with_capacity(activated: usize) -> Self {
-        let bp = 8 * activated + 8;
+    /// Buffers for at most `activated` activations of which at most `merged` remain after
+    /// merging per term, terms with at most `kinks` kinks, and `smooth` when some output needs
+    /// the Gauss–Legendre path (16 sub-pieces per interval).
+    pub(crate) fn with_capacity(
+        activated: usize,
+        merged: usize,
+        kinks: usize,
+        smooth: bool,
+    ) -> Self {
+        let m = merged.max(1);
+        let bp = 4 + m * (kinks + 2);
+        let per_interval = 1 + m * (m - 1) / 2;
+        let pieces = bp * per_interval + if smooth { bp * 32 } else { 0 };
         DefuzzBuf {
             acts: Vec::with_capacity(activated + 1),
             bp: Vec::with_capacity(bp),
-            sub: Vec::with_capacity(activated * activated + 4),
-            ga: Vec::with_capacity(bp * (activated + 1)),
-            gb: Vec::with_capacity(activated + 1),
-            pieces: Vec::with_capacity(bp * (activated + 2) + 16 * 16),
+            sub: Vec::with_capacity(per_interval + 2),
+            ga: Vec::with_capacity(bp * m),
+            gb: Vec::with_capacity(m),
+            pieces: Vec::with_capacity(pieces),
         }
     }
 

@@ -621,7 +621,34 @@ impl Engine {
             candidates: Vec::with_capacity(nrules),
             outputs: vec![0.0; self.outputs.len()],
             previous: vec![f64::NAN; self.outputs.len()],
-            buf: DefuzzBuf::with_capacity(nact),
+            buf: {
+                // per output: activations left after merging (one per term under max), the
+                // most kinks of a term, and whether the quadrature path can be taken
+                let (mut merged, mut kinks, mut smooth) = (1, 4, false);
+                for (o, v) in self.outputs.iter().enumerate() {
+                    let to_o = self
+                        .blocks
+                        .iter()
+                        .flat_map(|b| b.rules.iter())
+                        .flat_map(|r| r.consequents.iter())
+                        .filter(|c| c.variable == o)
+                        .count();
+                    let m = if v.aggregation == SNorm::Maximum {
+                        to_o.min(v.terms.len())
+                    } else {
+                        to_o
+                    };
+                    merged = merged.max(m);
+                    for t in &v.terms {
+                        let mut k = Vec::new();
+                        t.shape.kinks(&mut k);
+                        kinks = kinks.max(k.len());
+                        smooth |= !t.shape.is_piecewise_linear();
+                    }
+                    smooth |= !v.aggregation.preserves_linearity();
+                }
+                DefuzzBuf::with_capacity(nact, merged, kinks, smooth)
+            },
         }
     }
 

@@ -47,6 +47,8 @@ fn evaluation_does_not_grow_the_scratch() {
             before,
             "{name}: a buffer grew (an allocation)"
         );
+        eprintln!("{name}: scratch footprint {before} elements");
+        assert!(before < 1500, "the scratch is small: {before} elements");
     }
 }
 

@@ -145,7 +145,7 @@ impl DefuzzBuf {
             bp: Vec::with_capacity(bp),
             sub: Vec::with_capacity(per_interval + 2),
             ga: Vec::with_capacity(bp * m),
-            gb: Vec::with_capacity(m),
+            gb: Vec::with_capacity(2 * m + 2),
             pieces: Vec::with_capacity(pieces),
         }
     }
@@ -252,11 +252,13 @@ fn build_pieces(
     let mut smooth_terms = true;
     // the set is 0 outside the union of the activated terms' supports
     let (mut slo, mut shi) = (f64::INFINITY, f64::NEG_INFINITY);
+    gb.clear(); // supports, [u0, v0, u1, v1, ...], for the continuous path below
     for a in set.each() {
-        let Some(t) = terms.get(a.term) else { continue };
-        let (u, v) = t.shape.support();
+        let (u, v) = terms.get(a.term).map_or((0.0, 0.0), |t| t.shape.support());
         slo = slo.min(u);
         shi = shi.max(v);
+        gb.push(u);
+        gb.push(v);
     }
     let (lo, hi) = (lo.max(slo), hi.min(shi));
     if lo >= hi || lo.is_nan() || hi.is_nan() {
@@ -290,8 +292,14 @@ fn build_pieces(
     if continuous {
         ga.clear();
         for &x in bp.iter() {
-            for act in set.each() {
-                ga.push(set.implied(act, x));
+            for (i, act) in set.each().enumerate() {
+                // a continuous set is 0 at and outside its support's ends
+                let (u, v) = (gb[2 * i], gb[2 * i + 1]);
+                ga.push(if x <= u || x >= v {
+                    0.0
+                } else {
+                    set.implied(act, x)
+                });
             }
         }
     }

@@ -663,10 +663,7 @@ impl Engine {
                 inputs.len()
             )));
         }
-        if scratch.mu.len() != self.inputs.iter().map(|v| v.terms.len()).sum::<usize>()
-            || scratch.degrees.len() != self.blocks.iter().map(|b| b.rules.len()).sum::<usize>()
-            || scratch.outputs.len() != self.outputs.len()
-        {
+        if !self.fits(scratch) {
             *scratch = self.scratch();
         }
         for (i, (v, &x)) in self.inputs.iter().zip(inputs).enumerate() {
@@ -801,6 +798,27 @@ impl Engine {
             scratch.previous[o] = value;
         }
         Ok(&scratch.outputs)
+    }
+
+    /// True when `scratch` was made for a controller of this one's shape (else it is rebuilt:
+    /// a scratch is never trusted blindly).
+    fn fits(&self, s: &Scratch) -> bool {
+        if s.offsets.len() != self.inputs.len()
+            || s.enabled.len() != self.inputs.len()
+            || s.degrees.len() != self.compiled.rules.len()
+            || s.outputs.len() != self.outputs.len()
+            || s.previous.len() != self.outputs.len()
+        {
+            return false;
+        }
+        let mut o = 0;
+        for (i, v) in self.inputs.iter().enumerate() {
+            if s.offsets[i] != o || s.enabled[i] != v.enabled {
+                return false;
+            }
+            o += v.terms.len();
+        }
+        s.mu.len() == o
     }
 
     fn rule(&self, cr: &CRule) -> Option<&crate::rule::Rule> {

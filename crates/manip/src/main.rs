@@ -8,6 +8,7 @@ mod error;
 mod figure;
 mod report;
 mod suite;
+mod plot;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
@@ -31,6 +32,8 @@ enum Command {
     Fk(cmd::fk::Args),
     /// Inverse kinematics: all joint solutions of a pose (analytic for the PUMA 560).
     Ik(cmd::ik::Args),
+    /// Evaluate a fuzzy controller (slip-ball, slip-cube or an .fll file).
+    Fuzzy(cmd::fuzzy::Args),
 }
 
 fn main() {
@@ -40,6 +43,7 @@ fn main() {
         Command::Lie(args) => cmd::lie::run(&args),
         Command::Fk(args) => cmd::fk::run(&args),
         Command::Ik(args) => cmd::ik::run(&args),
+        Command::Fuzzy(args) => cmd::fuzzy::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

@@ -3,6 +3,7 @@
 pub mod fk;
 pub mod ik;
 pub mod lie;
+pub mod fuzzy;
 pub mod run;
 
 use crate::error::CliError;

@@ -6,9 +6,9 @@
 mod cmd;
 mod error;
 mod figure;
+mod plot;
 mod report;
 mod suite;
-mod plot;
 
 use clap::{Parser, Subcommand};
 use error::CliError;

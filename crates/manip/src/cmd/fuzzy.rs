@@ -35,7 +35,7 @@ pub struct Args {
     pub grid: usize,
 }
 
-fn load(name: &str) -> Result<Engine, CliError> {
+pub(crate) fn load(name: &str) -> Result<Engine, CliError> {
     if fuzzy::slip::builtin_source(name).is_some() {
         return fuzzy::slip::builtin(name).map_err(CliError::internal);
     }
@@ -170,7 +170,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 
 /// Membership panels (one per variable, Fig 5.8) above a heat map of the first output over the
 /// first two inputs.
-fn surface_svg(e: &Engine, values: &[Option<f64>], grid: usize) -> Result<String, CliError> {
+pub(crate) fn surface_svg(
+    e: &Engine,
+    values: &[Option<f64>],
+    grid: usize,
+) -> Result<String, CliError> {
     if e.inputs().len() < 2 || e.outputs().is_empty() {
         return Err(CliError::input(
             "--surface needs a controller with at least two inputs and one output",

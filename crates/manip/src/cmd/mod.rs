@@ -1,9 +1,9 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(&Args)`.
 
 pub mod fk;
+pub mod fuzzy;
 pub mod ik;
 pub mod lie;
-pub mod fuzzy;
 pub mod run;
 
 use crate::error::CliError;

@@ -32,10 +32,16 @@ type Step = (&'static str, fn(&SuiteOptions) -> Result<Section, CliError>);
 
 /// The default suite, in report order.
 fn suite() -> Vec<Step> {
-    vec![(
-        "PUMA circle (Fig 5.23)",
-        crate::suite::kinematics::puma_circle,
-    )]
+    vec![
+        (
+            "PUMA circle (Fig 5.23)",
+            crate::suite::kinematics::puma_circle,
+        ),
+        (
+            "fuzzy controller (Fig 5.8)",
+            crate::suite::fuzzy::slip_controllers,
+        ),
+    ]
 }
 
 /// Run the default suite.

@@ -2,6 +2,7 @@
 //! dissertation. Each function returns a report [`Section`](crate::report::Section) with its
 //! figures and machine-readable results.
 
+pub mod fuzzy;
 pub mod kinematics;
 
 /// Format a number for tables: 4 significant digits, scientific when small.

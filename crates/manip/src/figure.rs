@@ -96,7 +96,10 @@ fn color(i: usize) -> RGBColor {
 }
 
 /// The data range of all series, padded by 5 % (and widened to square cells if asked).
-fn bounds(plot: &Plot) -> Result<((f64, f64), (f64, f64)), CliError> {
+/// A closed interval of plot units.
+type Range = (f64, f64);
+
+fn bounds(plot: &Plot) -> Result<(Range, Range), CliError> {
     let mut it = plot.series.iter().flat_map(|s| s.points.iter().copied());
     let first = it
         .next()

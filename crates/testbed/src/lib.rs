@@ -1,1 +1,16 @@
-//! The `testbed` crate (see docs/architecture.md).
+//! The `testbed` crate: the simulated four-finger bench of the dissertation (§5.1–5.3, §6.1,
+//! appendices C.8–C.9) — the bench as data, a world that moves the object by mechanics
+//! (compliant contacts with Coulomb and torsional friction, quasi-static equilibrium, dynamic
+//! drops), the fingertip sensors, and the run log. See docs/architecture/testbed.md.
+
+pub mod bench;
+pub mod error;
+pub mod log;
+pub mod sensors;
+pub mod world;
+
+pub use bench::{Bench, FingerSpec, ObjectKind, ObjectSpec, SensorSpec, StandSpec, WorldSpec};
+pub use error::{Result, TestbedError};
+pub use log::{ContactRecord, RunLog, StepRecord};
+pub use sensors::{SensorModel, Sensors};
+pub use world::{FingerContact, Shape, Status, StepReport, World};

@@ -1,0 +1,134 @@
+//! The run log: one record per world step — commanded fingertip poses, contact forces, sensor
+//! readings, object pose — to which procedures and reports append (DESIGN.md, "How data flows").
+
+use serde::{Deserialize, Serialize};
+
+use crate::bench::{isometry_to_rows, Bench};
+use crate::error::{Result, TestbedError};
+use crate::world::{Status, StepReport, World};
+
+/// One fingertip's contact in a step record (palm frame; lbf, lbf·in, in).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactRecord {
+    /// Touching the object.
+    pub active: bool,
+    /// Normal force N.
+    pub normal_force: f64,
+    /// Tangential friction force on the object.
+    pub tangential: [f64; 3],
+    /// Friction torque about the normal.
+    pub torsion: f64,
+    /// At the Coulomb or torsional limit.
+    pub slipping: bool,
+    /// Contact point.
+    pub point: [f64; 3],
+    /// Penetration δ.
+    pub depth: f64,
+    /// Contact location on the fingertip (u, v), in.
+    pub chart: [f64; 2],
+}
+
+/// Everything about one step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepRecord {
+    /// Step number (0-based).
+    pub step: usize,
+    /// Simulated time at the end of the step, s.
+    pub time: f64,
+    /// Which procedure phase produced the step (free text: "acquire", "lift", …).
+    pub phase: String,
+    /// Commanded fingertip poses (palm frame, 4×4 row-major).
+    pub commanded: Vec<[[f64; 4]; 4]>,
+    /// Joint commands per arm, when the arms are driven through joint angles (rad).
+    pub joints: Vec<[f64; 6]>,
+    /// Contacts per finger.
+    pub contacts: Vec<ContactRecord>,
+    /// Sensor readings per finger (V).
+    pub sensors: Vec<[f64; 6]>,
+    /// Object pose (palm frame, 4×4 row-major).
+    pub object: [[f64; 4]; 4],
+    /// Object status.
+    pub status: Status,
+    /// Dropped (sticky).
+    pub dropped: bool,
+    /// Newton iterations in the step.
+    pub iterations: usize,
+    /// Dynamic-episode time in the step, s.
+    pub dynamic_time: f64,
+}
+
+/// A whole run: the bench it ran on and its steps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct RunLog {
+    /// The bench.
+    pub bench: Option<Bench>,
+    /// The steps, in order.
+    pub steps: Vec<StepRecord>,
+    /// Free-form events ("dropped at step 40", "safety: …").
+    pub events: Vec<String>,
+}
+
+impl RunLog {
+    /// An empty log for a bench.
+    pub fn new(bench: &Bench) -> Self {
+        Self {
+            bench: Some(bench.clone()),
+            steps: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+
+    /// Append the world's state after a step.
+    pub fn record(
+        &mut self,
+        phase: &str,
+        world: &World,
+        report: &StepReport,
+        sensors: &[[f64; 6]],
+        joints: &[[f64; 6]],
+    ) {
+        let contacts = world
+            .contacts()
+            .iter()
+            .map(|c| ContactRecord {
+                active: c.active,
+                normal_force: c.normal_force,
+                tangential: c.tangential.into(),
+                torsion: c.torsion,
+                slipping: c.slipping,
+                point: c.point.into(),
+                depth: c.depth,
+                chart: c.chart,
+            })
+            .collect();
+        self.steps.push(StepRecord {
+            step: self.steps.len(),
+            time: world.time(),
+            phase: phase.into(),
+            commanded: world.fingertips().iter().map(isometry_to_rows).collect(),
+            joints: joints.to_vec(),
+            contacts,
+            sensors: sensors.to_vec(),
+            object: isometry_to_rows(&world.object_pose()),
+            status: report.status,
+            dropped: report.dropped,
+            iterations: report.iterations,
+            dynamic_time: report.dynamic_time,
+        });
+    }
+
+    /// The first step at which the object counted as dropped.
+    pub fn first_drop(&self) -> Option<&StepRecord> {
+        self.steps.iter().find(|s| s.dropped)
+    }
+
+    /// As JSON.
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string(self).map_err(|e| TestbedError::Json(e.to_string()))
+    }
+
+    /// From JSON.
+    pub fn from_json(text: &str) -> Result<Self> {
+        serde_json::from_str(text).map_err(|e| TestbedError::Json(e.to_string()))
+    }
+}

@@ -1,0 +1,1059 @@
+//! The world: a free rigid object under gravity, held by kinematic fingertips through compliant
+//! contacts with elastic–plastic friction (decision 0600).
+//!
+//! Each world step takes the commanded fingertip poses (the fingertip frame f of each finger in
+//! the palm frame; the fingertip sphere's centre is `g_Pf · (−r_f, 0, 0)`, i.e. g_Ff⁻¹ of §5.4)
+//! and finds the object pose at which gravity and the contact wrenches balance (quasi-static
+//! equilibrium, Newton on 6 dof). If no equilibrium lies near the last pose — the grasp cannot
+//! carry the object — the object's motion is integrated (Newton–Euler, semi-implicit Euler)
+//! until it comes to rest on whatever catches it (fingers, stand, platform).
+//!
+//! Contact laws, per contact:
+//! - normal force `N = k δ^n` of the penetration δ (shared space, §3.9.5/§5.10), fingertip and
+//!   object springs in series: `k = (k_f^{-1/n} + k_o^{-1/n})^{-n}`;
+//! - tangential friction: a stick spring `F_t = −k_t d` on the tangential displacement `d`
+//!   accumulated since the contact formed, capped by the Coulomb cone `|F_t| ≤ μ N`; past the
+//!   cap the contact slips and the spring's anchor moves (return mapping);
+//! - torsional friction (soft finger, §3.9.1): a spin spring `τ = −k_r θ` capped by `μ_t N`.
+//!
+//! Stick or slip is decided by the cones alone: the springs only set how far a stuck contact
+//! gives before it carries its load. Displacements are incremental (the relative motion of the
+//! two material points that were at the contact at the start of the step), so rolling without
+//! slipping loads no spring.
+
+use nalgebra::{Isometry3, Matrix6, Translation3, UnitQuaternion, Vector3, Vector6};
+
+use crate::bench::{Bench, ObjectKind, StandSpec, TorsionSpec};
+use crate::error::{Result, TestbedError};
+
+/// The object's shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// A sphere of this radius (in).
+    Sphere(f64),
+    /// A cube of this centre-to-face distance (in).
+    Cube(f64),
+}
+
+/// What the object was doing at the end of a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// In equilibrium, the fingertips carrying at least half the weight, no fingertip slipping.
+    Held,
+    /// In equilibrium with the fingertips carrying the weight, but some fingertip slipped.
+    Slipping,
+    /// In equilibrium, carried mostly by the stand or the platform.
+    Resting,
+    /// Still moving at the end of the step (a dynamic episode longer than the step allows).
+    Moving,
+}
+
+/// One fingertip's contact at the end of a step (all in the palm frame).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FingerContact {
+    /// Whether the fingertip touches the object.
+    pub active: bool,
+    /// Normal force N, lbf.
+    pub normal_force: f64,
+    /// Tangential friction force on the object, lbf.
+    pub tangential: Vector3<f64>,
+    /// Friction torque on the object about the normal, lbf·in.
+    pub torsion: f64,
+    /// Whether the contact is at its Coulomb or torsional limit (slipping).
+    pub slipping: bool,
+    /// Contact point (middle of the overlap), in.
+    pub point: Vector3<f64>,
+    /// Unit normal from the fingertip into the object.
+    pub normal: Vector3<f64>,
+    /// Penetration (shared-space depth) δ, in.
+    pub depth: f64,
+    /// Radius of the shared-space intersection circle (contact patch), in.
+    pub patch_radius: f64,
+    /// Contact location on the fingertip in planar sensor coordinates (u, v), in: u along the
+    /// fingertip frame's z (up), v along its y, arc lengths from the tip (§5.2, Fig 5.7).
+    pub chart: [f64; 2],
+}
+
+/// What a step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// The object's state at the end of the step.
+    pub status: Status,
+    /// Newton iterations spent (all equilibrium solves of the step).
+    pub iterations: usize,
+    /// Simulated time spent in a dynamic episode during the step, s (0 when quasi-static).
+    pub dynamic_time: f64,
+    /// Largest force/torque residual of the final equilibrium (lbf, lbf·in); 0 when moving.
+    pub residual: f64,
+    /// Whether the object counts as dropped (sticky; see [`World::dropped`]).
+    pub dropped: bool,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum SlotKind {
+    Finger(usize),
+    /// A rigid point support at `q`.
+    Point(Vector3<f64>),
+    /// The horizontal plane z = height, optionally bounded to a square (centre, half-width);
+    /// `vertex` picks a cube corner (None for the sphere).
+    Plane {
+        height: f64,
+        bounds: Option<([f64; 2], f64)>,
+        vertex: Option<usize>,
+    },
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    kind: SlotKind,
+    /// Series normal stiffness and exponent.
+    k: f64,
+    n: f64,
+    k_t: f64,
+    k_r: f64,
+    mu: f64,
+    torsion: TorsionSpec,
+    /// Damping coefficients for dynamic episodes (normal, tangential, spin).
+    c_n: f64,
+    c_t: f64,
+    c_r: f64,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct SlotState {
+    active: bool,
+    /// Elastic tangential displacement of the object's material point relative to the other
+    /// body (world frame), in.
+    d: Vector3<f64>,
+    /// Elastic spin about the normal, rad.
+    theta: f64,
+    /// Contact point at the last commit.
+    c: Vector3<f64>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Geom {
+    n: Vector3<f64>,
+    c: Vector3<f64>,
+    depth: f64,
+    patch: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Eval {
+    geom: Geom,
+    normal: f64,
+    ft: Vector3<f64>,
+    tau: f64,
+    slipping: bool,
+}
+
+#[derive(Debug, Clone)]
+struct State {
+    pose: Isometry3<f64>,
+    /// Object pose at the last commit (the reference of the incremental friction).
+    pose0: Isometry3<f64>,
+    v: Vector3<f64>,
+    w: Vector3<f64>,
+    time: f64,
+    slots: Vec<SlotState>,
+    /// Fingertip poses at the last commit (the reference of the incremental friction).
+    tips0: Vec<Isometry3<f64>>,
+    /// Current commanded fingertip poses.
+    tips: Vec<Isometry3<f64>>,
+    contacts: Vec<FingerContact>,
+    last_held_z: Option<f64>,
+    dropped: bool,
+    drop_time: Option<f64>,
+    status: Status,
+    started: bool,
+}
+
+/// The simulated bench's mechanics: model (immutable, from the bench) and state.
+#[derive(Debug, Clone)]
+pub struct World {
+    shape: Shape,
+    weight: f64,
+    mass: f64,
+    inertia: f64,
+    radii: Vec<f64>,
+    slots: Vec<Slot>,
+    p: crate::bench::WorldSpec,
+    state: State,
+    backup: State,
+    /// Scratch: fingertip poses at the start of the step and commanded at its end.
+    from: Vec<Isometry3<f64>>,
+    target: Vec<Isometry3<f64>>,
+}
+
+const CUBE_CORNERS: [[f64; 3]; 8] = [
+    [-1.0, -1.0, -1.0],
+    [1.0, -1.0, -1.0],
+    [-1.0, 1.0, -1.0],
+    [1.0, 1.0, -1.0],
+    [-1.0, -1.0, 1.0],
+    [1.0, -1.0, 1.0],
+    [-1.0, 1.0, 1.0],
+    [1.0, 1.0, 1.0],
+];
+
+impl World {
+    /// Build the world of a bench (validated first). The object starts at its bench pose, at
+    /// rest, touching nothing yet; the first [`World::step`] settles it on its stand.
+    pub fn new(bench: &Bench) -> Result<Self> {
+        bench.validate()?;
+        let o = &bench.object;
+        let shape = match o.kind {
+            ObjectKind::Ball => Shape::Sphere(o.size),
+            ObjectKind::Cube => Shape::Cube(o.size),
+        };
+        let g = bench.world.gravity;
+        let mass = o.weight() / g;
+        let inertia = mass * o.gyration * o.gyration;
+        let zeta = bench.world.damping_ratio;
+        let damp = |k: f64, m: f64| 2.0 * zeta * (k.max(0.0) * m).sqrt();
+        let mut slots = Vec::new();
+        for (i, f) in bench.fingers.iter().enumerate() {
+            let n = f.compliance.exponent;
+            let k = if o.rigid {
+                f.compliance.stiffness
+            } else {
+                series(f.compliance.stiffness, o.compliance.stiffness, n)
+            };
+            slots.push(Slot {
+                kind: SlotKind::Finger(i),
+                k,
+                n,
+                k_t: f.tangential_stiffness,
+                k_r: f.torsional_stiffness,
+                mu: o.mu,
+                torsion: o.torsion,
+                c_n: damp(k, mass),
+                c_t: damp(f.tangential_stiffness, mass),
+                c_r: damp(f.torsional_stiffness, inertia),
+            });
+        }
+        let support = |kind: SlotKind, k: f64, mu: f64| Slot {
+            kind,
+            k,
+            n: 1.0,
+            k_t: k,
+            k_r: 0.0,
+            mu,
+            torsion: TorsionSpec::None,
+            c_n: damp(k, mass),
+            c_t: damp(k, mass),
+            c_r: 0.0,
+        };
+        match &bench.stand {
+            StandSpec::Cradle {
+                centre,
+                radius,
+                height,
+                points,
+                stiffness,
+                mu,
+            } => {
+                for j in 0..*points {
+                    let a = std::f64::consts::FRAC_PI_2
+                        + 2.0 * std::f64::consts::PI * j as f64 / *points as f64;
+                    let q = Vector3::new(
+                        centre[0] + radius * a.cos(),
+                        centre[1] + radius * a.sin(),
+                        *height,
+                    );
+                    slots.push(support(SlotKind::Point(q), *stiffness, *mu));
+                }
+            }
+            StandSpec::Table {
+                centre,
+                half_width,
+                height,
+                stiffness,
+                mu,
+            } => push_plane(
+                &mut slots,
+                shape,
+                *height,
+                Some((*centre, *half_width)),
+                |kind| support(kind, *stiffness, *mu),
+            ),
+            StandSpec::None => {}
+        }
+        let w = &bench.world;
+        push_plane(&mut slots, shape, w.floor_height, None, |kind| {
+            support(kind, w.floor_stiffness, w.floor_mu)
+        });
+        let tips = bench.initial_tips();
+        let state = State {
+            pose: bench.object_pose(),
+            pose0: bench.object_pose(),
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+            time: 0.0,
+            slots: vec![SlotState::default(); slots.len()],
+            tips0: tips.clone(),
+            tips,
+            contacts: vec![FingerContact::default(); bench.fingers.len()],
+            last_held_z: None,
+            dropped: false,
+            drop_time: None,
+            status: Status::Resting,
+            started: false,
+        };
+        Ok(Self {
+            shape,
+            weight: o.weight(),
+            mass,
+            inertia,
+            radii: bench.fingers.iter().map(|f| f.radius).collect(),
+            slots,
+            p: bench.world.clone(),
+            backup: state.clone(),
+            from: state.tips.clone(),
+            target: state.tips.clone(),
+            state,
+        })
+    }
+
+    /// The object's pose in the palm frame.
+    pub fn object_pose(&self) -> Isometry3<f64> {
+        self.state.pose
+    }
+
+    /// The object's linear and angular velocity (in/s, rad/s) — zero after a quasi-static step.
+    pub fn object_velocity(&self) -> (Vector3<f64>, Vector3<f64>) {
+        (self.state.v, self.state.w)
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// The object's weight, lbf.
+    pub fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    /// The object's shape.
+    pub fn shape(&self) -> Shape {
+        self.shape
+    }
+
+    /// Number of fingers.
+    pub fn finger_count(&self) -> usize {
+        self.radii.len()
+    }
+
+    /// Fingertip radius of finger `i`.
+    pub fn finger_radius(&self, i: usize) -> Option<f64> {
+        self.radii.get(i).copied()
+    }
+
+    /// The commanded fingertip poses of the last step.
+    pub fn fingertips(&self) -> &[Isometry3<f64>] {
+        &self.state.tips
+    }
+
+    /// Each fingertip's contact at the end of the last step.
+    pub fn contacts(&self) -> &[FingerContact] {
+        &self.state.contacts
+    }
+
+    /// The status at the end of the last step.
+    pub fn status(&self) -> Status {
+        self.state.status
+    }
+
+    /// Whether the object has dropped: it fell more than `world.drop_distance` below the height
+    /// at which the fingertips last held it. Sticky.
+    pub fn dropped(&self) -> bool {
+        self.state.dropped
+    }
+
+    /// When the drop was detected (simulated time, s).
+    pub fn drop_time(&self) -> Option<f64> {
+        self.state.drop_time
+    }
+
+    /// Place the object (at rest, contacts' friction history cleared). For tests and setups.
+    pub fn set_object_pose(&mut self, pose: Isometry3<f64>) -> Result<()> {
+        check_pose("object pose", &pose)?;
+        self.state.pose = pose;
+        self.state.pose0 = pose;
+        self.state.v = Vector3::zeros();
+        self.state.w = Vector3::zeros();
+        for s in &mut self.state.slots {
+            *s = SlotState::default();
+        }
+        Ok(())
+    }
+
+    /// Advance the world by one command period `dt` (s) with the fingertips at `tips` (the
+    /// fingertip frames f in the palm frame, one per finger). On error the state is unchanged.
+    pub fn step(&mut self, tips: &[Isometry3<f64>], dt: f64) -> Result<StepReport> {
+        if tips.len() != self.radii.len() {
+            return Err(TestbedError::FingerCount {
+                expected: self.radii.len(),
+                got: tips.len(),
+            });
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(TestbedError::BadTimeStep { dt });
+        }
+        for t in tips {
+            check_pose("commanded fingertip pose", t)?;
+        }
+        // Bad configuration: a fingertip commanded deeper than the model allows.
+        for (i, t) in tips.iter().enumerate() {
+            let depth = self.finger_depth(&self.state.pose, t, self.radii[i]);
+            let max = self.p.max_depth_fraction * self.radii[i];
+            if depth > max {
+                return Err(TestbedError::TooDeep {
+                    finger: i,
+                    depth,
+                    max,
+                });
+            }
+        }
+        self.backup.clone_from(&self.state);
+        if !self.state.started {
+            self.state.tips0.copy_from_slice(tips);
+            self.state.tips.copy_from_slice(tips);
+            self.state.started = true;
+        }
+        self.from.clone_from_slice(&self.state.tips);
+        self.target.copy_from_slice(tips);
+        let result = self.advance(dt);
+        match result {
+            Ok(r) if self.state_finite() => Ok(r),
+            Ok(_) => {
+                self.state.clone_from(&self.backup);
+                Err(TestbedError::Diverged { what: "state" })
+            }
+            Err(e) => {
+                self.state.clone_from(&self.backup);
+                Err(e)
+            }
+        }
+    }
+
+    fn state_finite(&self) -> bool {
+        let s = &self.state;
+        let pose_ok = s.pose.translation.vector.iter().all(|x| x.is_finite())
+            && s.pose.rotation.coords.iter().all(|x| x.is_finite());
+        pose_ok
+            && s.v.iter().chain(s.w.iter()).all(|x| x.is_finite())
+            && s.contacts.iter().all(|c| {
+                c.normal_force.is_finite()
+                    && c.torsion.is_finite()
+                    && c.tangential.iter().all(|x| x.is_finite())
+            })
+    }
+
+    fn advance(&mut self, dt: f64) -> Result<StepReport> {
+        let mut iterations = 0;
+        let mut dynamic_time = 0.0;
+        let mut slipped = false;
+        // Sub-steps: the fingertips move continuously, so friction's path dependence is
+        // followed in pieces no longer than `max_substep_motion`.
+        let mut travel: f64 = 0.0;
+        for (i, (a, b)) in self.from.iter().zip(self.target.iter()).enumerate() {
+            let dp = (b.translation.vector - a.translation.vector).norm();
+            let da = (b.rotation * a.rotation.inverse()).angle() * self.radii[i];
+            travel = travel.max(dp + da);
+        }
+        let n = ((travel / self.p.max_substep_motion).ceil() as usize).clamp(1, 10_000);
+        let mut settled = None;
+        for j in 1..=n {
+            let s = j as f64 / n as f64;
+            for i in 0..self.target.len() {
+                let (a, b) = (self.from[i], self.target[i]);
+                self.state.tips[i] = a.lerp_slerp(&b, s);
+            }
+            let moving = self.state.v.norm() > self.p.rest_speed
+                || self.state.w.norm() * self.size() > self.p.rest_speed;
+            settled = None;
+            if !moving {
+                let (ok, x, it, res) = self.solve_equilibrium();
+                iterations += it;
+                if ok {
+                    self.state.pose = apply(&self.state.pose, &x);
+                    self.commit(false, None);
+                    settled = Some(res);
+                }
+            }
+            if settled.is_none() {
+                let budget = (self.p.max_dynamic_time - dynamic_time).max(self.p.dt_dynamic);
+                let (res, t, it) = self.integrate(budget)?;
+                iterations += it;
+                dynamic_time += t;
+                settled = res;
+            }
+            slipped |= self.state.contacts.iter().any(|c| c.active && c.slipping);
+        }
+        self.state.time += dt.max(dynamic_time);
+        let status = match settled {
+            None => Status::Moving,
+            Some(_) => {
+                let fz: f64 = self
+                    .state
+                    .contacts
+                    .iter()
+                    .filter(|c| c.active)
+                    .map(|c| (c.normal * c.normal_force + c.tangential).z)
+                    .sum();
+                if fz >= 0.5 * self.weight {
+                    if slipped || dynamic_time > 0.0 {
+                        Status::Slipping
+                    } else {
+                        Status::Held
+                    }
+                } else {
+                    Status::Resting
+                }
+            }
+        };
+        self.state.status = status;
+        let z = self.state.pose.translation.vector.z;
+        if matches!(status, Status::Held | Status::Slipping) {
+            let h = self.state.last_held_z.map_or(z, |h: f64| h.max(z));
+            self.state.last_held_z = Some(if status == Status::Held { z } else { h });
+        }
+        if let Some(h) = self.state.last_held_z {
+            if !self.state.dropped && z < h - self.p.drop_distance {
+                self.state.dropped = true;
+                self.state.drop_time = Some(self.state.time);
+            }
+        }
+        Ok(StepReport {
+            status,
+            iterations,
+            dynamic_time,
+            residual: settled.unwrap_or(0.0),
+            dropped: self.state.dropped,
+        })
+    }
+
+    fn size(&self) -> f64 {
+        match self.shape {
+            Shape::Sphere(r) => r,
+            Shape::Cube(a) => a,
+        }
+    }
+
+    /// The quasi-static residual: net force and torque (about the centre) on the object at the
+    /// pose `g`, gravity included, contacts evaluated against the last commit.
+    fn residual(&self, g: &Isometry3<f64>, capped: bool) -> Vector6<f64> {
+        let mut f = Vector3::new(0.0, 0.0, -self.weight);
+        let mut t = Vector3::zeros();
+        let p = g.translation.vector;
+        for k in 0..self.slots.len() {
+            if let Some(e) = self.eval_with(k, g, None, capped) {
+                let force = e.geom.n * e.normal + e.ft;
+                f += force;
+                t += (e.geom.c - p).cross(&force) + e.geom.n * e.tau;
+            }
+        }
+        Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
+    }
+
+    /// Newton's method for the pose increment that zeroes the residual, with the elastic
+    /// (uncapped) tangent: stuck contacts give the exact Jacobian, slipping ones their stick
+    /// stiffness (the "initial stiffness" method of plasticity), so the iteration crosses the
+    /// flat stretches of a return-mapped friction law instead of stalling on them. Steps that do
+    /// not increase the residual are taken; otherwise backtracking, then Levenberg–Marquardt.
+    /// Returns (converged, increment, iterations, final residual norm).
+    fn solve_equilibrium(&self) -> (bool, Vector6<f64>, usize, f64) {
+        let g0 = self.state.pose;
+        let tol = self.p.tolerance * self.weight.max(1.0);
+        let size = self.size();
+        let mut x = Vector6::zeros();
+        let mut r = self.residual(&g0, true);
+        let mut rn = r.norm();
+        let h = 1e-7;
+        for it in 0..self.p.max_iterations {
+            if rn < tol {
+                return (true, x, it, rn);
+            }
+            let gx = apply(&g0, &x);
+            let ru = self.residual(&gx, false);
+            let mut j = Matrix6::zeros();
+            for c in 0..6 {
+                let mut e = Vector6::zeros();
+                e[c] = h;
+                let col = (self.residual(&apply(&gx, &e), false) - ru) / h;
+                j.set_column(c, &col);
+            }
+            let scale = j.diagonal().abs().max().max(1e-12);
+            let mut accepted = false;
+            let mut lambda = 0.0;
+            for _attempt in 0..8 {
+                let step = if lambda == 0.0 {
+                    j.lu().solve(&(-r))
+                } else {
+                    let a = j.transpose() * j + Matrix6::identity() * (lambda * scale * scale);
+                    a.cholesky().map(|c| c.solve(&(-(j.transpose() * r))))
+                };
+                let Some(step) = step.filter(|s| s.iter().all(|v| v.is_finite())) else {
+                    lambda = if lambda == 0.0 { 1e-8 } else { lambda * 100.0 };
+                    continue;
+                };
+                // Trust region: no single step longer than a tenth of the allowed motion.
+                let len = step
+                    .fixed_rows::<3>(0)
+                    .norm()
+                    .max(step.fixed_rows::<3>(3).norm() * size);
+                let cap = 0.1 * self.p.max_quasi_static_move;
+                let mut alpha = if len > cap { cap / len } else { 1.0 };
+                for k in 0..12 {
+                    let xt = compose(&x, &(step * alpha));
+                    let rt = self.residual(&apply(&g0, &xt), true);
+                    let rtn = rt.norm();
+                    // The elastic tangent's full step may climb a little (a slipping contact's
+                    // capped force is flat or rising along the path to its stick region);
+                    // backtracking steps must descend.
+                    let ok = if k == 0 {
+                        rtn <= 1.5 * rn
+                    } else {
+                        rtn < rn * (1.0 - 1e-4 * alpha)
+                    };
+                    if rtn.is_finite() && ok {
+                        x = xt;
+                        r = rt;
+                        rn = rtn;
+                        accepted = true;
+                        break;
+                    }
+                    alpha *= 0.5;
+                }
+                if accepted {
+                    break;
+                }
+                lambda = if lambda == 0.0 { 1e-8 } else { lambda * 100.0 };
+            }
+            let moved = x.fixed_rows::<3>(0).norm().max(x.fixed_rows::<3>(3).norm() * size);
+            if std::env::var("TB_DEBUG").is_ok() {
+                eprintln!("it {it} rn {rn:.3e} accepted {accepted} moved {moved:.4} x {:?} r {:?}", x.as_slice(), r.as_slice());
+            }
+            if !accepted || moved > self.p.max_quasi_static_move {
+                return (false, x, it + 1, rn);
+            }
+        }
+        (rn < tol, x, self.p.max_iterations, rn)
+    }
+
+    /// Integrate the object's motion until it rests (returns the equilibrium residual) or the
+    /// episode's time is up (None). Returns (settled residual, time, iterations).
+    fn integrate(&mut self, budget: f64) -> Result<(Option<f64>, f64, usize)> {
+        let h = self.p.dt_dynamic;
+        let steps = ((budget / h).ceil() as usize).max(1);
+        let check_every = ((0.01 / h).ceil() as usize).max(1);
+        let size = self.size();
+        let mut iterations = 0;
+        for s in 1..=steps {
+            let g = self.state.pose;
+            let p = g.translation.vector;
+            let mut f = Vector3::new(0.0, 0.0, -self.weight);
+            let mut t = Vector3::zeros();
+            let vel = (self.state.v, self.state.w);
+            for k in 0..self.slots.len() {
+                if let Some(e) = self.eval(k, &g, Some(vel)) {
+                    let force = e.geom.n * e.normal + e.ft;
+                    f += force;
+                    t += (e.geom.c - p).cross(&force) + e.geom.n * e.tau;
+                }
+            }
+            // Semi-implicit Euler (isotropic inertia: sphere and cube).
+            self.state.v += f * (h / self.mass);
+            self.state.w += t * (h / self.inertia);
+            let pos = p + self.state.v * h;
+            let rot = UnitQuaternion::from_scaled_axis(self.state.w * h) * g.rotation;
+            // Commit the friction state against the pose before the move, then move.
+            self.commit(true, Some(vel));
+            self.state.pose = Isometry3::from_parts(Translation3::from(pos), rot);
+            if !pos.iter().all(|x| x.is_finite()) {
+                return Err(TestbedError::Diverged {
+                    what: "object pose",
+                });
+            }
+            if pos.norm() > 1.0e4 {
+                return Err(TestbedError::Diverged {
+                    what: "object position (left the bench)",
+                });
+            }
+            let elapsed = s as f64 * h;
+            let slow = self.state.v.norm() < self.p.rest_speed
+                && self.state.w.norm() * size < self.p.rest_speed;
+            if s % check_every == 0 && elapsed >= 0.02 && slow {
+                let (ok, x, it, res) = self.solve_equilibrium();
+                iterations += it;
+                let moved = x.fixed_rows::<3>(0).norm().max(x.fixed_rows::<3>(3).norm() * size);
+                if ok && moved < 0.05 {
+                    self.state.pose = apply(&self.state.pose, &x);
+                    self.state.v = Vector3::zeros();
+                    self.state.w = Vector3::zeros();
+                    self.commit(false, None);
+                    return Ok((Some(res), elapsed, iterations));
+                }
+            }
+        }
+        Ok((None, steps as f64 * h, iterations))
+    }
+
+    /// Make the contact evaluation at the current pose the new reference: anchors move to the
+    /// (capped) spring state, contact points to where they are now.
+    fn commit(&mut self, dynamic: bool, vel: Option<(Vector3<f64>, Vector3<f64>)>) {
+        let g = self.state.pose;
+        for c in self.state.contacts.iter_mut() {
+            *c = FingerContact::default();
+        }
+        for k in 0..self.slots.len() {
+            let slot = self.slots[k];
+            let e = self.eval(k, &g, if dynamic { vel } else { None });
+            match e {
+                Some(e) => {
+                    // Elastic parts only (damping is not stored in the springs).
+                    let (d, th) = self.elastic(k, &g, &e);
+                    let st = &mut self.state.slots[k];
+                    st.active = true;
+                    st.c = e.geom.c;
+                    st.d = d;
+                    st.theta = th;
+                    if let SlotKind::Finger(i) = slot.kind {
+                        let rf = self.radii[i];
+                        let tip = self.state.tips[i];
+                        let e_f = tip.rotation.inverse() * e.geom.n;
+                        let chart = [
+                            rf * e_f.z.clamp(-1.0, 1.0).asin(),
+                            rf * e_f.y.atan2(e_f.x),
+                        ];
+                        self.state.contacts[i] = FingerContact {
+                            active: true,
+                            normal_force: e.normal,
+                            tangential: e.ft,
+                            torsion: e.tau,
+                            slipping: e.slipping,
+                            point: e.geom.c,
+                            normal: e.geom.n,
+                            depth: e.geom.depth,
+                            patch_radius: e.geom.patch,
+                            chart,
+                        };
+                    }
+                }
+                None => self.state.slots[k] = SlotState::default(),
+            }
+        }
+        self.state.tips0.clone_from_slice(&self.state.tips);
+        self.state.pose0 = g;
+    }
+
+    /// The capped elastic spring state of slot `k` at pose `g` (displacement, spin).
+    fn elastic(&self, k: usize, g: &Isometry3<f64>, e: &Eval) -> (Vector3<f64>, f64) {
+        let slot = &self.slots[k];
+        let (d, th) = self.trial(k, g, &e.geom);
+        let fmax = slot.mu * e.normal;
+        let d = if slot.k_t > 0.0 && slot.k_t * d.norm() > fmax {
+            d * (fmax / (slot.k_t * d.norm()))
+        } else {
+            d
+        };
+        let tmax = self.torsion_limit(slot, e.normal, e.geom.patch);
+        let th = if slot.k_r > 0.0 && (slot.k_r * th).abs() > tmax {
+            th.signum() * tmax / slot.k_r
+        } else {
+            th
+        };
+        (d, th)
+    }
+
+    fn torsion_limit(&self, slot: &Slot, normal: f64, patch: f64) -> f64 {
+        match slot.torsion {
+            TorsionSpec::Fixed { mu_t } => mu_t * normal,
+            // Johnson §5.8: a Hertzian pressure on a disc of radius a gives (3π/16) μ a N.
+            TorsionSpec::Patch => 3.0 * std::f64::consts::PI / 16.0 * slot.mu * patch * normal,
+            TorsionSpec::None => 0.0,
+        }
+    }
+
+    /// The other body's pose now and at the last commit (identity for static supports).
+    fn body(&self, slot: &Slot) -> (Isometry3<f64>, Isometry3<f64>) {
+        match slot.kind {
+            SlotKind::Finger(i) => (self.state.tips[i], self.state.tips0[i]),
+            _ => (Isometry3::identity(), Isometry3::identity()),
+        }
+    }
+
+    /// Trial (uncapped) tangential displacement and spin of slot `k` at pose `g`.
+    fn trial(&self, k: usize, g: &Isometry3<f64>, geom: &Geom) -> (Vector3<f64>, f64) {
+        let st = &self.state.slots[k];
+        if !st.active {
+            return (Vector3::zeros(), 0.0);
+        }
+        let slot = &self.slots[k];
+        let (gb, gb0) = self.body(slot);
+        let g0 = &self.state.pose0;
+        let c0 = st.c;
+        let po = g * (g0.inverse() * nalgebra::Point3::from(c0));
+        let pb = gb * (gb0.inverse() * nalgebra::Point3::from(c0));
+        let n = geom.n;
+        let d = st.d + (po - pb);
+        let d = d - n * n.dot(&d);
+        let spin_o = (g.rotation * g0.rotation.inverse()).scaled_axis();
+        let spin_b = (gb.rotation * gb0.rotation.inverse()).scaled_axis();
+        let th = st.theta + n.dot(&(spin_o - spin_b));
+        (d, th)
+    }
+
+    /// Evaluate slot `k` at object pose `g`: geometry, normal force, capped friction.
+    fn eval(
+        &self,
+        k: usize,
+        g: &Isometry3<f64>,
+        vel: Option<(Vector3<f64>, Vector3<f64>)>,
+    ) -> Option<Eval> {
+        self.eval_with(k, g, vel, true)
+    }
+
+    /// As [`World::eval`]; `capped = false` leaves the friction springs uncapped (for the
+    /// elastic tangent of the equilibrium solve).
+    fn eval_with(
+        &self,
+        k: usize,
+        g: &Isometry3<f64>,
+        vel: Option<(Vector3<f64>, Vector3<f64>)>,
+        capped: bool,
+    ) -> Option<Eval> {
+        let slot = &self.slots[k];
+        let geom = self.geometry(slot, g)?;
+        let mut normal = slot.k * geom.depth.powf(slot.n);
+        let (d, th) = self.trial(k, g, &geom);
+        let mut ft = -d * slot.k_t;
+        let mut tau = -th * slot.k_r;
+        if let Some((v, w)) = vel {
+            let p = g.translation.vector;
+            let vrel = v + w.cross(&(geom.c - p));
+            let vn = geom.n.dot(&vrel);
+            normal = (normal - slot.c_n * vn).max(0.0);
+            ft -= (vrel - geom.n * vn) * slot.c_t;
+            tau -= geom.n.dot(&w) * slot.c_r;
+        }
+        let fmax = slot.mu * normal;
+        let mut slipping = false;
+        let ftn = ft.norm();
+        if !capped {
+            return Some(Eval {
+                geom,
+                normal,
+                ft,
+                tau,
+                slipping,
+            });
+        }
+        if ftn > fmax {
+            ft *= if ftn > 0.0 { fmax / ftn } else { 0.0 };
+            slipping = true;
+        }
+        let tmax = self.torsion_limit(slot, normal, geom.patch);
+        if tau.abs() > tmax {
+            tau = tau.signum() * tmax;
+            slipping = true;
+        }
+        Some(Eval {
+            geom,
+            normal,
+            ft,
+            tau,
+            slipping,
+        })
+    }
+
+    fn finger_depth(&self, g: &Isometry3<f64>, tip: &Isometry3<f64>, rf: f64) -> f64 {
+        finger_geometry(self.shape, g, tip, rf).map_or(0.0, |x| x.depth)
+    }
+
+    fn geometry(&self, slot: &Slot, g: &Isometry3<f64>) -> Option<Geom> {
+        match slot.kind {
+            SlotKind::Finger(i) => finger_geometry(self.shape, g, &self.state.tips[i], self.radii[i]),
+            SlotKind::Point(q) => match self.shape {
+                Shape::Sphere(r) => {
+                    let p = g.translation.vector;
+                    let dv = p - q;
+                    let dist = dv.norm();
+                    let depth = r - dist;
+                    if depth <= 0.0 || dist <= 0.0 {
+                        return None;
+                    }
+                    let n = dv / dist;
+                    Some(Geom {
+                        n,
+                        c: q + n * (0.5 * depth),
+                        depth,
+                        patch: 0.0,
+                    })
+                }
+                Shape::Cube(_) => None,
+            },
+            SlotKind::Plane {
+                height,
+                bounds,
+                vertex,
+            } => {
+                let pt = match (self.shape, vertex) {
+                    (Shape::Sphere(r), _) => g.translation.vector - Vector3::new(0.0, 0.0, r),
+                    (Shape::Cube(a), Some(v)) => {
+                        let c = CUBE_CORNERS[v];
+                        (g * nalgebra::Point3::new(a * c[0], a * c[1], a * c[2])).coords
+                    }
+                    (Shape::Cube(_), None) => return None,
+                };
+                let depth = height - pt.z;
+                if depth <= 0.0 {
+                    return None;
+                }
+                if let Some((c, hw)) = bounds {
+                    if (pt.x - c[0]).abs() > hw || (pt.y - c[1]).abs() > hw {
+                        return None;
+                    }
+                    // A body sunk more than half its size into a table has gone past its edge.
+                    if depth > 0.5 * self.size() {
+                        return None;
+                    }
+                }
+                let n = Vector3::z();
+                Some(Geom {
+                    n,
+                    c: pt + n * (0.5 * depth),
+                    depth,
+                    patch: 0.0,
+                })
+            }
+        }
+    }
+}
+
+/// Fingertip sphere (centre `tip · (−r_f, 0, 0)`, §5.4 g_Ff) against the object.
+fn finger_geometry(
+    shape: Shape,
+    g: &Isometry3<f64>,
+    tip: &Isometry3<f64>,
+    rf: f64,
+) -> Option<Geom> {
+    let centre = (tip * nalgebra::Point3::new(-rf, 0.0, 0.0)).coords;
+    match shape {
+        Shape::Sphere(r) => {
+            let p = g.translation.vector;
+            let dv = p - centre;
+            let dist = dv.norm();
+            let depth = r + rf - dist;
+            if depth <= 0.0 {
+                return None;
+            }
+            let n = if dist > 1e-12 { dv / dist } else { tip.rotation * Vector3::x() };
+            // Shared-space intersection circle of the two spheres (§5.10, Eq 5.4).
+            let x = (dist * dist - r * r + rf * rf) / (2.0 * dist.max(1e-12));
+            let patch = (rf * rf - x * x).max(0.0).sqrt();
+            let deep_f = centre + n * rf;
+            let deep_o = p - n * r;
+            Some(Geom {
+                n,
+                c: 0.5 * (deep_f + deep_o),
+                depth,
+                patch,
+            })
+        }
+        Shape::Cube(a) => {
+            let cl = g.inverse() * nalgebra::Point3::from(centre);
+            let q = Vector3::new(cl.x.clamp(-a, a), cl.y.clamp(-a, a), cl.z.clamp(-a, a));
+            let dv = q - cl.coords;
+            let dist = dv.norm();
+            let (n_local, depth) = if dist > 1e-12 {
+                (dv / dist, rf - dist)
+            } else {
+                // Centre inside the cube: push out through the nearest face.
+                let mut best = (0, a - cl.x.abs());
+                for ax in 1..3 {
+                    let dd = a - cl[ax].abs();
+                    if dd < best.1 {
+                        best = (ax, dd);
+                    }
+                }
+                let mut nl = Vector3::zeros();
+                nl[best.0] = -cl[best.0].signum();
+                (nl, rf + best.1)
+            };
+            if depth <= 0.0 {
+                return None;
+            }
+            let n = g.rotation * n_local;
+            let qw = (g * nalgebra::Point3::from(q)).coords;
+            let deep_f = centre + n * rf;
+            let dd = depth.min(rf);
+            Some(Geom {
+                n,
+                c: 0.5 * (deep_f + qw),
+                depth,
+                patch: (2.0 * rf * dd - dd * dd).max(0.0).sqrt(),
+            })
+        }
+    }
+}
+
+fn push_plane(
+    slots: &mut Vec<Slot>,
+    shape: Shape,
+    height: f64,
+    bounds: Option<([f64; 2], f64)>,
+    make: impl Fn(SlotKind) -> Slot,
+) {
+    match shape {
+        Shape::Sphere(_) => slots.push(make(SlotKind::Plane {
+            height,
+            bounds,
+            vertex: None,
+        })),
+        Shape::Cube(_) => {
+            for v in 0..8 {
+                slots.push(make(SlotKind::Plane {
+                    height,
+                    bounds,
+                    vertex: Some(v),
+                }));
+            }
+        }
+    }
+}
+
+/// Springs in series with the law N = k δ^n: k = (k₁^{-1/n} + k₂^{-1/n})^{-n}.
+pub fn series(k1: f64, k2: f64, n: f64) -> f64 {
+    (k1.powf(-1.0 / n) + k2.powf(-1.0 / n)).powf(-n)
+}
+
+/// The pose g moved by the increment x = (Δp, Δφ): p + Δp, exp(Δφ) R (rotation about the
+/// object's centre, in the palm frame).
+fn apply(g: &Isometry3<f64>, x: &Vector6<f64>) -> Isometry3<f64> {
+    let dp = Vector3::new(x[0], x[1], x[2]);
+    let dr = UnitQuaternion::from_scaled_axis(Vector3::new(x[3], x[4], x[5]));
+    Isometry3::from_parts(Translation3::from(g.translation.vector + dp), dr * g.rotation)
+}
+
+/// Increment composition: apply(apply(g, a), b) = apply(g, compose(a, b)).
+fn compose(a: &Vector6<f64>, b: &Vector6<f64>) -> Vector6<f64> {
+    let ra = UnitQuaternion::from_scaled_axis(Vector3::new(a[3], a[4], a[5]));
+    let rb = UnitQuaternion::from_scaled_axis(Vector3::new(b[3], b[4], b[5]));
+    let r = (rb * ra).scaled_axis();
+    Vector6::new(a[0] + b[0], a[1] + b[1], a[2] + b[2], r.x, r.y, r.z)
+}
+
+fn check_pose(what: &str, g: &Isometry3<f64>) -> Result<()> {
+    let ok = g.translation.vector.iter().all(|x| x.is_finite())
+        && g.rotation.coords.iter().all(|x| x.is_finite());
+    if ok {
+        Ok(())
+    } else {
+        Err(TestbedError::NonFinite { what: what.into() })
+    }
+}

@@ -460,7 +460,8 @@ impl Bench {
     /// Read a bench from TOML, laying the file over the defaults of the object kind it names
     /// (ball if none), then validate it.
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        let file: toml::Value = toml::from_str(text).map_err(|e| TestbedError::Toml(e.to_string()))?;
+        let file: toml::Value =
+            toml::from_str(text).map_err(|e| TestbedError::Toml(e.to_string()))?;
         let kind = match file
             .get("object")
             .and_then(|o| o.get("kind"))
@@ -507,6 +508,24 @@ impl Bench {
         self.fingers
             .iter()
             .map(|f| f.station_pose() * f.tip_pose())
+            .collect()
+    }
+
+    /// Fingertip poses (palm frame) that touch the object at the Table 6.3 contacts — each
+    /// finger's tip on the object's equator where the station's x-axis meets it, finger x-axis
+    /// along the station's x-axis (u_f = v_f = u_o = ψ = 0, v_o = −π/2, π/2, 0, −π for fingers 1–4
+    /// with the stations of §5.1) — pushed in by `squeeze` (in) and with the object centre at
+    /// `centre` (palm frame). For a cube the face distance plays the radius.
+    pub fn contact_tips(&self, centre: &Vector3<f64>, squeeze: f64) -> Vec<Isometry3<f64>> {
+        let r = self.object.size;
+        self.fingers
+            .iter()
+            .map(|f| {
+                let s = f.station_pose();
+                let x = s.rotation * Vector3::x();
+                let p = centre - x * (r - squeeze);
+                Isometry3::from_parts(Translation3::from(p), s.rotation)
+            })
             .collect()
     }
 
@@ -577,7 +596,11 @@ impl Bench {
         nonneg("sensors.noise", s.noise)?;
         positive("sensors.adc_range", s.adc_range)?;
         if !(2..=24).contains(&s.adc_bits) {
-            return Err(invalid("sensors.adc_bits", &s.adc_bits.to_string(), "2..=24"));
+            return Err(invalid(
+                "sensors.adc_bits",
+                &s.adc_bits.to_string(),
+                "2..=24",
+            ));
         }
         if !(1..=32).contains(&s.quadrature_rings) {
             return Err(invalid(

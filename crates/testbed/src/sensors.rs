@@ -75,7 +75,11 @@ impl SensorModel {
             expected: expected.into(),
         };
         if !(spec.spacing.is_finite() && spec.spacing > 0.0) {
-            return Err(bad("spacing", spec.spacing.to_string(), "a positive number"));
+            return Err(bad(
+                "spacing",
+                spec.spacing.to_string(),
+                "a positive number",
+            ));
         }
         if !(2..=24).contains(&spec.adc_bits) {
             return Err(bad("adc_bits", spec.adc_bits.to_string(), "2..=24"));
@@ -97,8 +101,8 @@ impl SensorModel {
             let w = (cum(r1) - cum(r0)) / sectors as f64;
             let rm = 0.5 * (r0 + r1);
             for j in 0..sectors {
-                let a = 2.0 * std::f64::consts::PI * (j as f64 + 0.5 * (i % 2) as f64)
-                    / sectors as f64;
+                let a =
+                    2.0 * std::f64::consts::PI * (j as f64 + 0.5 * (i % 2) as f64) / sectors as f64;
                 quad.push([rm * a.cos(), rm * a.sin(), w]);
             }
         }

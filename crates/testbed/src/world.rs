@@ -621,9 +621,38 @@ impl World {
                         rtn < rn * (1.0 - 1e-4 * alpha)
                     };
                     if rtn.is_finite() && ok {
-                        x = xt;
-                        r = rt;
-                        rn = rtn;
+                        let (mut bx, mut br, mut bn) = (xt, rt, rtn);
+                        // Little progress on a full step: the path crosses a flat stretch
+                        // (a capped contact). Expand the step while it helps.
+                        // Take the best expansion, or, if none improves, the longest one that
+                        // does not climb (progress along the flat stretch).
+                        if k == 0 && rtn > 0.5 * rn {
+                            let mut a = alpha * 2.0;
+                            let mut far = None;
+                            let mut improved = false;
+                            while a * len <= cap * (1.0 + 1e-12) {
+                                let xe = compose(&x, &(step * a));
+                                let re = self.residual(&apply(&g0, &xe), true);
+                                let ren = re.norm();
+                                if !ren.is_finite() || ren > 1.5 * rn {
+                                    break;
+                                }
+                                if ren < bn {
+                                    (bx, br, bn) = (xe, re, ren);
+                                    improved = true;
+                                }
+                                far = Some((xe, re, ren));
+                                a *= 2.0;
+                            }
+                            if !improved {
+                                if let Some(f) = far {
+                                    (bx, br, bn) = f;
+                                }
+                            }
+                        }
+                        x = bx;
+                        r = br;
+                        rn = bn;
                         accepted = true;
                         break;
                     }
@@ -634,10 +663,10 @@ impl World {
                 }
                 lambda = if lambda == 0.0 { 1e-8 } else { lambda * 100.0 };
             }
-            let moved = x.fixed_rows::<3>(0).norm().max(x.fixed_rows::<3>(3).norm() * size);
-            if std::env::var("TB_DEBUG").is_ok() {
-                eprintln!("it {it} rn {rn:.3e} accepted {accepted} moved {moved:.4} x {:?} r {:?}", x.as_slice(), r.as_slice());
-            }
+            let moved = x
+                .fixed_rows::<3>(0)
+                .norm()
+                .max(x.fixed_rows::<3>(3).norm() * size);
             if !accepted || moved > self.p.max_quasi_static_move {
                 return (false, x, it + 1, rn);
             }
@@ -690,7 +719,10 @@ impl World {
             if s % check_every == 0 && elapsed >= 0.02 && slow {
                 let (ok, x, it, res) = self.solve_equilibrium();
                 iterations += it;
-                let moved = x.fixed_rows::<3>(0).norm().max(x.fixed_rows::<3>(3).norm() * size);
+                let moved = x
+                    .fixed_rows::<3>(0)
+                    .norm()
+                    .max(x.fixed_rows::<3>(3).norm() * size);
                 if ok && moved < 0.05 {
                     self.state.pose = apply(&self.state.pose, &x);
                     self.state.v = Vector3::zeros();
@@ -726,10 +758,7 @@ impl World {
                         let rf = self.radii[i];
                         let tip = self.state.tips[i];
                         let e_f = tip.rotation.inverse() * e.geom.n;
-                        let chart = [
-                            rf * e_f.z.clamp(-1.0, 1.0).asin(),
-                            rf * e_f.y.atan2(e_f.x),
-                        ];
+                        let chart = [rf * e_f.z.clamp(-1.0, 1.0).asin(), rf * e_f.y.atan2(e_f.x)];
                         self.state.contacts[i] = FingerContact {
                             active: true,
                             normal_force: e.normal,
@@ -877,7 +906,9 @@ impl World {
 
     fn geometry(&self, slot: &Slot, g: &Isometry3<f64>) -> Option<Geom> {
         match slot.kind {
-            SlotKind::Finger(i) => finger_geometry(self.shape, g, &self.state.tips[i], self.radii[i]),
+            SlotKind::Finger(i) => {
+                finger_geometry(self.shape, g, &self.state.tips[i], self.radii[i])
+            }
             SlotKind::Point(q) => match self.shape {
                 Shape::Sphere(r) => {
                     let p = g.translation.vector;
@@ -952,7 +983,11 @@ fn finger_geometry(
             if depth <= 0.0 {
                 return None;
             }
-            let n = if dist > 1e-12 { dv / dist } else { tip.rotation * Vector3::x() };
+            let n = if dist > 1e-12 {
+                dv / dist
+            } else {
+                tip.rotation * Vector3::x()
+            };
             // Shared-space intersection circle of the two spheres (§5.10, Eq 5.4).
             let x = (dist * dist - r * r + rf * rf) / (2.0 * dist.max(1e-12));
             let patch = (rf * rf - x * x).max(0.0).sqrt();
@@ -1037,7 +1072,10 @@ pub fn series(k1: f64, k2: f64, n: f64) -> f64 {
 fn apply(g: &Isometry3<f64>, x: &Vector6<f64>) -> Isometry3<f64> {
     let dp = Vector3::new(x[0], x[1], x[2]);
     let dr = UnitQuaternion::from_scaled_axis(Vector3::new(x[3], x[4], x[5]));
-    Isometry3::from_parts(Translation3::from(g.translation.vector + dp), dr * g.rotation)
+    Isometry3::from_parts(
+        Translation3::from(g.translation.vector + dp),
+        dr * g.rotation,
+    )
 }
 
 /// Increment composition: apply(apply(g, a), b) = apply(g, compose(a, b)).

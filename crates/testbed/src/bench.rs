@@ -169,6 +169,11 @@ pub struct FingerSpec {
     pub torsional_stiffness: f64,
     /// Whether this fingertip carries the six sensors (§5.2).
     pub sensors: bool,
+    /// Zero-offset calibration error per joint (rad): the arm is really at θ + offset when its
+    /// encoders say θ (issue 7 item 3).
+    pub joint_offsets: [f64; 6],
+    /// Dead joints (0-based): they stay where they were (§6.1: joint 5 of robot 2 was lost).
+    pub dead_joints: Vec<usize>,
 }
 
 impl Default for FingerSpec {
@@ -187,6 +192,8 @@ impl Default for FingerSpec {
             tangential_stiffness: 6.0,
             torsional_stiffness: 2.0,
             sensors: true,
+            joint_offsets: [0.0; 6],
+            dead_joints: Vec::new(),
         }
     }
 }
@@ -580,6 +587,16 @@ impl Bench {
             compliance(&p("compliance"), &f.compliance)?;
             nonneg(&p("tangential_stiffness"), f.tangential_stiffness)?;
             nonneg(&p("torsional_stiffness"), f.torsional_stiffness)?;
+            for v in &f.joint_offsets {
+                finite1(&p("joint_offsets"), *v)?;
+            }
+            if let Some(j) = f.dead_joints.iter().find(|j| **j >= 6) {
+                return Err(invalid(
+                    &p("dead_joints"),
+                    &j.to_string(),
+                    "joint indices 0..=5",
+                ));
+            }
             if !o.rigid && (o.compliance.exponent - f.compliance.exponent).abs() > 1e-12 {
                 return Err(invalid(
                     &p("compliance.exponent"),

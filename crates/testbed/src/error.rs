@@ -66,6 +66,14 @@ pub enum TestbedError {
         /// The length.
         len: usize,
     },
+    /// An arm could not reach or compute a pose (from `screw`).
+    #[error("arm {arm}: {message}")]
+    Kinematics {
+        /// Arm index (0-based).
+        arm: usize,
+        /// What `screw` said.
+        message: String,
+    },
     /// The world produced a non-finite state (internal failure; the state was rolled back).
     #[error("the world produced a non-finite {what}; the step was rolled back")]
     Diverged {

@@ -3,12 +3,14 @@
 //! (compliant contacts with Coulomb and torsional friction, quasi-static equilibrium, dynamic
 //! drops), the fingertip sensors, and the run log. See docs/architecture/testbed.md.
 
+pub mod arms;
 pub mod bench;
 pub mod error;
 pub mod log;
 pub mod sensors;
 pub mod world;
 
+pub use arms::{Arm, Arms};
 pub use bench::{Bench, FingerSpec, ObjectKind, ObjectSpec, SensorSpec, StandSpec, WorldSpec};
 pub use error::{Result, TestbedError};
 pub use log::{ContactRecord, RunLog, StepRecord};

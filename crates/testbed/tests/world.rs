@@ -336,3 +336,105 @@ fn ball_sits_in_its_cradle_and_cube_slides_on_its_table() {
     assert!(moved.y > 0.8, "cube should slide along +y, moved {moved:?}");
     assert!(!w.dropped());
 }
+
+#[test]
+fn held_ball_turns_with_the_fingers_about_z_without_slipping() {
+    // Fixed-point rotation (§6.1): the four fingertips, stuck to the ball, carried on circles
+    // about the vertical axis through its centre turn it by the same angle.
+    let b = Bench::ball();
+    let (mut w, tips) = grasp_and_lift(&b, 0.15, 5.0);
+    let c = w.object_pose().translation.vector;
+    let r0 = w.object_pose().rotation;
+    let total = 20f64.to_radians();
+    let n = 40;
+    for k in 1..=n {
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), total * k as f64 / n as f64);
+        let about = Isometry3::from_parts(Translation3::from(c), rot)
+            * Isometry3::from_parts(Translation3::from(-c), UnitQuaternion::identity());
+        let t: Vec<Isometry3<f64>> = tips.iter().map(|x| about * x).collect();
+        let r = w.step(&t, DT).unwrap();
+        assert_eq!(r.status, Status::Held, "step {k}");
+    }
+    let turned = w.object_pose().rotation * r0.inverse();
+    let axis = turned.axis().unwrap();
+    println!(
+        "turned {:.4}° about {:?}; centre moved {:.2e} in",
+        turned.angle().to_degrees(),
+        axis.as_ref(),
+        (w.object_pose().translation.vector - c).norm()
+    );
+    assert!((turned.angle() - total).abs() < 1e-3, "{}", turned.angle());
+    assert!(axis.z > 0.999);
+    assert!(w.contacts().iter().all(|c| c.active && !c.slipping));
+}
+
+#[test]
+fn cube_is_lifted_by_four_fingers_on_its_faces() {
+    let b = Bench::cube();
+    let (w, _) = grasp_and_lift(&b, 0.15, 5.0);
+    assert_eq!(w.status(), Status::Held);
+    let z = w.object_pose().translation.vector.z;
+    assert!((z - (8.25 + 5.0)).abs() < 0.2, "cube at {z}");
+    for c in w.contacts() {
+        assert!(c.active);
+        assert!(c.patch_radius > 0.0);
+        // Face contacts: normals horizontal.
+        assert!(c.normal.z.abs() < 0.05, "{:?}", c.normal);
+    }
+}
+
+#[test]
+fn rolling_loads_no_friction_spring_sliding_does() {
+    // Fingers 1 and 2 (opposite) move 10° around the held ball's vertical axis, together, so
+    // the grasp stays balanced. Rolling (each fingertip turning by φ (r_o' + r_f') / r_f', radii
+    // to the middle of the overlap) leaves their stick springs unloaded; the same path without
+    // turning drags the contacts and loads their springs to near the cone (and turns the ball).
+    let roll = |rolling: bool| {
+        let b = Bench::ball();
+        let (mut w, tips) = grasp_and_lift(&b, 0.15, 5.0);
+        let c = w.object_pose().translation.vector;
+        let rf = b.fingers[0].radius;
+        let ft0: Vec<Vector3<f64>> = w.contacts().iter().map(|c| c.tangential).collect();
+        let depth = w.contacts()[0].depth;
+        let (ro_e, rf_e) = (b.object.size - depth / 2.0, rf - depth / 2.0);
+        let n = 50;
+        let phi_total = 10f64.to_radians();
+        for k in 1..=n {
+            let phi = phi_total * k as f64 / n as f64;
+            let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi);
+            let psi = if rolling {
+                phi * (ro_e + rf_e) / rf_e
+            } else {
+                0.0
+            };
+            let mut t = tips.clone();
+            for i in [0, 1] {
+                let f0 = (tips[i] * nalgebra::Point3::new(-rf, 0.0, 0.0)).coords;
+                let rot =
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), psi) * tips[i].rotation;
+                let centre = c + rz * (f0 - c);
+                t[i] = Isometry3::from_parts(
+                    Translation3::from(centre + rot * Vector3::new(rf, 0.0, 0.0)),
+                    rot,
+                );
+            }
+            w.step(&t, DT).unwrap();
+        }
+        let mut worst: f64 = 0.0;
+        let mut slipped = false;
+        for i in [0, 1] {
+            let ct = w.contacts()[i];
+            worst = worst.max((ct.tangential - ft0[i]).norm() / (b.object.mu * ct.normal_force));
+            slipped |= ct.slipping;
+        }
+        let moved = (w.object_pose().translation.vector - c).norm();
+        println!(
+            "rolling = {rolling}: max |ΔF_t| / μN = {worst:.2e}, slipping = {slipped}, ball moved {moved:.2e} in"
+        );
+        (worst, slipped, w.dropped())
+    };
+    let rolled = roll(true);
+    let slid = roll(false);
+    assert!(rolled.0 < 1e-2 && !rolled.1 && !rolled.2, "{rolled:?}");
+    assert!(slid.0 > 0.5, "{slid:?}");
+}

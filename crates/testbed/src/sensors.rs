@@ -181,6 +181,8 @@ impl SensorModel {
 pub struct Sensors {
     model: SensorModel,
     rng: StdRng,
+    /// Which fingers carry sensors (empty: all).
+    fitted: Vec<bool>,
 }
 
 impl Sensors {
@@ -189,7 +191,25 @@ impl Sensors {
         Ok(Self {
             model: SensorModel::new(spec)?,
             rng: StdRng::seed_from_u64(spec.seed),
+            fitted: Vec::new(),
         })
+    }
+
+    /// The sensors of a bench: its sensor description, and only the fingertips whose
+    /// `sensors` flag is set carry them (the others read 0 V; §5.1: only the 2.75 in compliant
+    /// fingertips had sensors).
+    pub fn for_bench(bench: &crate::bench::Bench) -> Result<Self> {
+        let mut s = Self::new(&bench.sensors)?;
+        s.fitted = bench.fingers.iter().map(|f| f.sensors).collect();
+        Ok(s)
+    }
+
+    /// Whether finger `finger` carries sensors.
+    pub fn fitted(&self, finger: usize) -> bool {
+        self.fitted
+            .get(finger)
+            .copied()
+            .unwrap_or(self.fitted.is_empty())
     }
 
     /// The model.
@@ -199,6 +219,9 @@ impl Sensors {
 
     /// Read finger `finger`'s six sensors (V) for its contact.
     pub fn read(&mut self, finger: usize, contact: &FingerContact) -> [f64; SENSORS_PER_FINGER] {
+        if !self.fitted(finger) {
+            return [0.0; SENSORS_PER_FINGER];
+        }
         let forces = if contact.active {
             self.model.sensor_forces(
                 contact.normal_force,
@@ -219,6 +242,16 @@ impl Sensors {
             };
         }
         out
+    }
+
+    /// The largest reading (V) — the force input of the fuzzy controller (appendix C.8).
+    pub fn max_volts(readings: &[f64; SENSORS_PER_FINGER]) -> f64 {
+        readings.iter().copied().fold(0.0, f64::max)
+    }
+
+    /// The mean reading (V) — what slip.c sends after 07/30/06 (appendix C.10).
+    pub fn mean_volts(readings: &[f64; SENSORS_PER_FINGER]) -> f64 {
+        readings.iter().sum::<f64>() / SENSORS_PER_FINGER as f64
     }
 
     /// The contact location from a reading (force centroid, appendix C.9).

@@ -560,114 +560,138 @@ impl World {
         Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
     }
 
-    /// Newton's method for the pose increment that zeroes the residual, with the elastic
-    /// (uncapped) tangent: stuck contacts give the exact Jacobian, slipping ones their stick
-    /// stiffness (the "initial stiffness" method of plasticity), so the iteration crosses the
-    /// flat stretches of a return-mapped friction law instead of stalling on them. Steps that do
-    /// not increase the residual are taken; otherwise backtracking, then Levenberg–Marquardt.
+    /// Forward-difference Jacobian of the residual at the increment `x` from `g0`; `capped`
+    /// chooses the true (return-mapped) residual or the elastic one (springs uncapped).
+    fn jacobian(&self, g0: &Isometry3<f64>, x: &Vector6<f64>, capped: bool) -> Matrix6<f64> {
+        let h = 1e-7;
+        let gx = apply(g0, x);
+        let base = self.residual(&gx, capped);
+        let mut j = Matrix6::zeros();
+        for c in 0..6 {
+            let mut e = Vector6::zeros();
+            e[c] = h;
+            let col = (self.residual(&apply(&gx, &e), capped) - base) / h;
+            j.set_column(c, &col);
+        }
+        j
+    }
+
+    /// Newton's method for the pose increment that zeroes the residual. Each iteration first
+    /// tries the true Jacobian's step, kept if it halves the residual (quadratic convergence
+    /// once the contacts' states are settled); otherwise it uses the elastic (uncapped)
+    /// tangent — stuck contacts give the exact Jacobian, slipping ones their stick stiffness
+    /// (the "initial stiffness" method of plasticity) — whose full step may climb a little and
+    /// is expanded across flat stretches (a return-mapped friction law is flat while a contact
+    /// slips), then to Levenberg–Marquardt. Steps are held to a trust region.
     /// Returns (converged, increment, iterations, final residual norm).
     fn solve_equilibrium(&self) -> (bool, Vector6<f64>, usize, f64) {
         let g0 = self.state.pose;
         let tol = self.p.tolerance * self.weight.max(1.0);
         let size = self.size();
+        let cap = 0.1 * self.p.max_quasi_static_move;
+        let length = |s: &Vector6<f64>| {
+            s.fixed_rows::<3>(0)
+                .norm()
+                .max(s.fixed_rows::<3>(3).norm() * size)
+        };
         let mut x = Vector6::zeros();
         let mut r = self.residual(&g0, true);
         let mut rn = r.norm();
-        let h = 1e-7;
         for it in 0..self.p.max_iterations {
             if rn < tol {
                 return (true, x, it, rn);
             }
-            let gx = apply(&g0, &x);
-            let ru = self.residual(&gx, false);
-            let mut j = Matrix6::zeros();
-            for c in 0..6 {
-                let mut e = Vector6::zeros();
-                e[c] = h;
-                let col = (self.residual(&apply(&gx, &e), false) - ru) / h;
-                j.set_column(c, &col);
-            }
-            let scale = j.diagonal().abs().max().max(1e-12);
             let mut accepted = false;
-            let mut lambda = 0.0;
-            for _attempt in 0..8 {
-                let step = if lambda == 0.0 {
-                    j.lu().solve(&(-r))
-                } else {
-                    let a = j.transpose() * j + Matrix6::identity() * (lambda * scale * scale);
-                    a.cholesky().map(|c| c.solve(&(-(j.transpose() * r))))
-                };
-                let Some(step) = step.filter(|s| s.iter().all(|v| v.is_finite())) else {
-                    lambda = if lambda == 0.0 { 1e-8 } else { lambda * 100.0 };
-                    continue;
-                };
-                // Trust region: no single step longer than a tenth of the allowed motion.
-                let len = step
-                    .fixed_rows::<3>(0)
-                    .norm()
-                    .max(step.fixed_rows::<3>(3).norm() * size);
-                let cap = 0.1 * self.p.max_quasi_static_move;
-                let mut alpha = if len > cap { cap / len } else { 1.0 };
-                for k in 0..12 {
-                    let xt = compose(&x, &(step * alpha));
-                    let rt = self.residual(&apply(&g0, &xt), true);
-                    let rtn = rt.norm();
-                    // The elastic tangent's full step may climb a little (a slipping contact's
-                    // capped force is flat or rising along the path to its stick region);
-                    // backtracking steps must descend.
-                    let ok = if k == 0 {
-                        rtn <= 1.5 * rn
+            // 1. True Newton: taken only when its (trust-region) step at least halves the
+            //    residual — near a solution whose contact states are settled.
+            let jt = self.jacobian(&g0, &x, true);
+            if let Some(step) = jt
+                .lu()
+                .solve(&(-r))
+                .filter(|s| s.iter().all(|v| v.is_finite()))
+            {
+                let len = length(&step);
+                let alpha = if len > cap { cap / len } else { 1.0 };
+                let xt = compose(&x, &(step * alpha));
+                let rt = self.residual(&apply(&g0, &xt), true);
+                let rtn = rt.norm();
+                if rtn.is_finite() && rtn < 0.5 * rn {
+                    (x, r, rn) = (xt, rt, rtn);
+                    accepted = true;
+                }
+            }
+            // 2. Elastic tangent (then Levenberg–Marquardt on it).
+            if !accepted {
+                let j = self.jacobian(&g0, &x, false);
+                let scale = j.diagonal().abs().max().max(1e-12);
+                let mut lambda = 0.0;
+                for _attempt in 0..8 {
+                    let step = if lambda == 0.0 {
+                        j.lu().solve(&(-r))
                     } else {
-                        rtn < rn * (1.0 - 1e-4 * alpha)
+                        let a = j.transpose() * j + Matrix6::identity() * (lambda * scale * scale);
+                        a.cholesky().map(|c| c.solve(&(-(j.transpose() * r))))
                     };
-                    if rtn.is_finite() && ok {
-                        let (mut bx, mut br, mut bn) = (xt, rt, rtn);
-                        // Little progress on a full step: the path crosses a flat stretch
-                        // (a capped contact). Expand the step while it helps.
-                        // Take the best expansion, or, if none improves, the longest one that
-                        // does not climb (progress along the flat stretch).
-                        if k == 0 && rtn > 0.5 * rn {
-                            let mut a = alpha * 2.0;
-                            let mut far = None;
-                            let mut improved = false;
-                            while a * len <= cap * (1.0 + 1e-12) {
-                                let xe = compose(&x, &(step * a));
-                                let re = self.residual(&apply(&g0, &xe), true);
-                                let ren = re.norm();
-                                if !ren.is_finite() || ren > 1.5 * rn {
-                                    break;
+                    let Some(step) = step.filter(|s| s.iter().all(|v| v.is_finite())) else {
+                        lambda = if lambda == 0.0 { 1e-8 } else { lambda * 100.0 };
+                        continue;
+                    };
+                    let len = length(&step);
+                    let mut alpha = if len > cap { cap / len } else { 1.0 };
+                    for k in 0..12 {
+                        let xt = compose(&x, &(step * alpha));
+                        let rt = self.residual(&apply(&g0, &xt), true);
+                        let rtn = rt.norm();
+                        // The full step may climb a little (a slipping contact's capped force
+                        // is flat or rising along the path to its stick region); backtracking
+                        // steps must descend.
+                        let ok = if k == 0 {
+                            rtn <= 1.5 * rn
+                        } else {
+                            rtn < rn * (1.0 - 1e-4 * alpha)
+                        };
+                        if rtn.is_finite() && ok {
+                            let (mut bx, mut br, mut bn) = (xt, rt, rtn);
+                            // Little progress on a full step: a flat stretch. Expand while it
+                            // helps; if nothing improves, take the longest step that does not
+                            // climb (progress along the flat stretch).
+                            if k == 0 && rtn > 0.5 * rn {
+                                let mut a = alpha * 2.0;
+                                let mut far = None;
+                                let mut improved = false;
+                                while a * len <= cap * (1.0 + 1e-12) {
+                                    let xe = compose(&x, &(step * a));
+                                    let re = self.residual(&apply(&g0, &xe), true);
+                                    let ren = re.norm();
+                                    if !ren.is_finite() || ren > 1.5 * rn {
+                                        break;
+                                    }
+                                    if ren < bn {
+                                        (bx, br, bn) = (xe, re, ren);
+                                        improved = true;
+                                    }
+                                    far = Some((xe, re, ren));
+                                    a *= 2.0;
                                 }
-                                if ren < bn {
-                                    (bx, br, bn) = (xe, re, ren);
-                                    improved = true;
+                                if !improved {
+                                    if let Some(f) = far {
+                                        (bx, br, bn) = f;
+                                    }
                                 }
-                                far = Some((xe, re, ren));
-                                a *= 2.0;
                             }
-                            if !improved {
-                                if let Some(f) = far {
-                                    (bx, br, bn) = f;
-                                }
-                            }
+                            (x, r, rn) = (bx, br, bn);
+                            accepted = true;
+                            break;
                         }
-                        x = bx;
-                        r = br;
-                        rn = bn;
-                        accepted = true;
+                        alpha *= 0.5;
+                    }
+                    if accepted {
                         break;
                     }
-                    alpha *= 0.5;
+                    lambda = if lambda == 0.0 { 1e-8 } else { lambda * 100.0 };
                 }
-                if accepted {
-                    break;
-                }
-                lambda = if lambda == 0.0 { 1e-8 } else { lambda * 100.0 };
             }
-            let moved = x
-                .fixed_rows::<3>(0)
-                .norm()
-                .max(x.fixed_rows::<3>(3).norm() * size);
-            if !accepted || moved > self.p.max_quasi_static_move {
+            if !accepted || length(&x) > self.p.max_quasi_static_move {
                 return (false, x, it + 1, rn);
             }
         }

@@ -170,6 +170,19 @@ fn noise_is_seeded_and_has_the_stated_size() {
 }
 
 #[test]
+fn fingers_without_sensors_read_nothing() {
+    let mut b = Bench::ball();
+    b.sensors.noise = 0.0;
+    b.fingers[2].sensors = false;
+    let mut s = Sensors::for_bench(&b).unwrap();
+    let c = contact(0.5, 0.25, 0.0, 0.0);
+    assert_eq!(s.read(2, &c), [0.0; 6]);
+    let r = s.read(1, &c);
+    assert!(Sensors::max_volts(&r) > 0.0);
+    assert!(Sensors::mean_volts(&r) <= Sensors::max_volts(&r));
+}
+
+#[test]
 fn no_contact_reads_nothing_and_locates_nothing() {
     let mut s = Sensors::new(&quiet()).unwrap();
     let r = s.read(0, &FingerContact::default());

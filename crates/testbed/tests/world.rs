@@ -438,3 +438,43 @@ fn rolling_loads_no_friction_spring_sliding_does() {
     assert!(rolled.0 < 1e-2 && !rolled.1 && !rolled.2, "{rolled:?}");
     assert!(slid.0 > 0.5, "{slid:?}");
 }
+
+mod random {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        /// Whatever the fingertips are commanded to, a step either fails with an error and
+        /// leaves the state alone, or leaves every reported number finite.
+        #[test]
+        fn no_nan_from_any_command(squeeze in -0.5f64..1.3, dx in -0.5f64..0.5,
+                                   dz in -0.5f64..0.5, twist in -0.5f64..0.5, steps in 1usize..6) {
+            let b = Bench::ball();
+            let mut w = World::new(&b).unwrap();
+            let c = w.object_pose().translation.vector;
+            w.step(&b.contact_tips(&c, -1.0), DT).unwrap();
+            let base = b.contact_tips(&c, squeeze);
+            for k in 1..=steps {
+                let s = k as f64 / steps as f64;
+                let mut t = base.clone();
+                t[0] = Translation3::new(dx * s, 0.0, dz * s) * t[0]
+                    * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), twist * s);
+                let before = w.object_pose();
+                match w.step(&t, DT) {
+                    Ok(r) => {
+                        let p = w.object_pose();
+                        prop_assert!(p.translation.vector.iter().all(|x| x.is_finite()));
+                        prop_assert!(r.residual.is_finite());
+                        for ct in w.contacts() {
+                            prop_assert!(ct.normal_force.is_finite() && ct.normal_force >= 0.0);
+                            prop_assert!(ct.tangential.iter().all(|x| x.is_finite()));
+                            prop_assert!(ct.torsion.is_finite());
+                        }
+                    }
+                    Err(_) => prop_assert_eq!(w.object_pose(), before),
+                }
+            }
+        }
+    }
+}

@@ -466,6 +466,16 @@ impl Bench {
 
     /// Read a bench from TOML, laying the file over the defaults of the object kind it names
     /// (ball if none), then validate it.
+    ///
+    /// ```
+    /// let b = testbed::Bench::from_toml_str(
+    ///     "[object]\nkind = \"cube\"\nmu = 0.5\n[sensors]\ndead = [[1, 4]]\n",
+    /// )?;
+    /// assert_eq!(b.object.size, 2.875); // the cube's default
+    /// assert_eq!(b.object.mu, 0.5);
+    /// assert_eq!(b.fingers.len(), 4);
+    /// # Ok::<(), testbed::TestbedError>(())
+    /// ```
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let file: toml::Value =
             toml::from_str(text).map_err(|e| TestbedError::Toml(e.to_string()))?;

@@ -5,6 +5,7 @@
 
 pub mod arms;
 pub mod bench;
+pub mod compliance;
 pub mod error;
 pub mod log;
 pub mod sensors;

@@ -26,6 +26,8 @@ pub struct ContactRecord {
     pub depth: f64,
     /// Contact location on the fingertip (u, v), in.
     pub chart: [f64; 2],
+    /// True contact location on the object (u_o, v_o), rad (§5.4).
+    pub object_chart: [f64; 2],
 }
 
 /// Everything about one step.
@@ -99,6 +101,7 @@ impl RunLog {
                 point: c.point.into(),
                 depth: c.depth,
                 chart: c.chart,
+                object_chart: c.object_chart,
             })
             .collect();
         self.steps.push(StepRecord {

@@ -73,6 +73,11 @@ pub struct FingerContact {
     /// Contact location on the fingertip in planar sensor coordinates (u, v), in: u along the
     /// fingertip frame's z (up), v along its y, arc lengths from the tip (§5.2, Fig 5.7).
     pub chart: [f64; 2],
+    /// The true contact location on the object in the sphere chart of §5.4, radians:
+    /// u_o = asin(z_o / |p_o|), v_o = atan2(y_o, x_o) with p_o the contact point in the object
+    /// frame (for the cube, the same formulas — a direction, not a face coordinate). Ground truth
+    /// for comparing with the sensor-based estimate.
+    pub object_chart: [f64; 2],
 }
 
 /// What a step did.
@@ -783,6 +788,10 @@ impl World {
                         let tip = self.state.tips[i];
                         let e_f = tip.rotation.inverse() * e.geom.n;
                         let chart = [rf * e_f.z.clamp(-1.0, 1.0).asin(), rf * e_f.y.atan2(e_f.x)];
+                        // §5.4: object contact coordinates from the contact point.
+                        let po = g.inverse() * nalgebra::Point3::from(e.geom.c);
+                        let rn = po.coords.norm().max(1e-12);
+                        let object_chart = [(po.z / rn).clamp(-1.0, 1.0).asin(), po.y.atan2(po.x)];
                         self.state.contacts[i] = FingerContact {
                             active: true,
                             normal_force: e.normal,
@@ -794,6 +803,7 @@ impl World {
                             depth: e.geom.depth,
                             patch_radius: e.geom.patch,
                             chart,
+                            object_chart,
                         };
                     }
                 }

@@ -4,6 +4,7 @@
 //! Table 6.3 contacts, and no NaN out of bad input.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use std::f64::consts::{FRAC_PI_2, PI};
 use testbed::bench::{TorsionSpec, STATIONS};
 use testbed::{Bench, Status, TestbedError, World};
 
@@ -366,6 +367,18 @@ fn held_ball_turns_with_the_fingers_about_z_without_slipping() {
     assert!((turned.angle() - total).abs() < 1e-3, "{}", turned.angle());
     assert!(axis.z > 0.999);
     assert!(w.contacts().iter().all(|c| c.active && !c.slipping));
+    // The object-chart contact coordinates (§5.4) did not move: the fingers turned with the ball
+    // (Table 6.3: u_o = 0, v_o = −π/2, π/2, 0, −π; −π and π are the same meridian).
+    let v_o = [-FRAC_PI_2, FRAC_PI_2, 0.0, -PI];
+    for (ct, v) in w.contacts().iter().zip(v_o) {
+        let dv = (ct.object_chart[1] - v).rem_euclid(2.0 * PI);
+        let dv = dv.min(2.0 * PI - dv);
+        assert!(
+            ct.object_chart[0].abs() < 0.02 && dv < 1e-3,
+            "{:?} vs {v}",
+            ct.object_chart
+        );
+    }
 }
 
 #[test]

@@ -199,3 +199,77 @@ pub fn render(plot: &Plot) -> Result<String, CliError> {
     }
     Ok(svg)
 }
+
+/// The value of attribute `name` in one SVG tag (`<circle cx="3" …`), if present.
+fn svg_attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!(" {name}=\"");
+    let start = tag.find(&key)? + key.len();
+    let len = tag[start..].find('"')?;
+    Some(&tag[start..start + len])
+}
+
+/// The number of distinct data positions a figure made by [`render`] draws: the vertices of its
+/// coloured polylines and polygons and the centres of its markers, at 0.1 px resolution.
+///
+/// Not counted: the frame (the background `<rect>`, the black axis and tick polylines, the grid
+/// `<line>`s, the labels) and the legend (everything from the legend box, the second `<rect>`,
+/// on). So an axis with nothing plotted counts 0 and a series collapsed to one pixel counts 1.
+pub fn data_points(svg: &str) -> usize {
+    let mut seen = std::collections::HashSet::new();
+    let mut rects = 0;
+    let key = |x: &str, y: &str| -> Option<(i64, i64)> {
+        let x: f64 = x.trim().parse().ok()?;
+        let y: f64 = y.trim().parse().ok()?;
+        // Pixel coordinates of a 720 × 540 figure: the rounding cannot overflow.
+        #[allow(clippy::cast_possible_truncation)]
+        Some(((x * 10.0).round() as i64, (y * 10.0).round() as i64))
+    };
+    for chunk in svg.split('<').skip(1) {
+        let tag = chunk.split('>').next().unwrap_or("");
+        let name = tag
+            .split(|c: char| c.is_whitespace() || c == '/')
+            .next()
+            .unwrap_or("");
+        match name {
+            "rect" => {
+                rects += 1;
+                if rects >= 2 {
+                    break; // the legend box: the rest is the legend
+                }
+            }
+            "polyline" | "polygon" => {
+                if name == "polyline" && svg_attr(tag, "stroke") == Some("#000000") {
+                    continue; // axis line or tick
+                }
+                for pair in svg_attr(tag, "points").unwrap_or("").split_whitespace() {
+                    if let Some((x, y)) = pair.split_once(',') {
+                        if let Some(k) = key(x, y) {
+                            seen.insert(k);
+                        }
+                    }
+                }
+            }
+            "circle" => {
+                if let (Some(x), Some(y)) = (svg_attr(tag, "cx"), svg_attr(tag, "cy")) {
+                    if let Some(k) = key(x, y) {
+                        seen.insert(k);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    seen.len()
+}
+
+/// Check that a figure shows its data and not an empty axis: at least `min_points` distinct
+/// data positions ([`data_points`]). Returns the count.
+pub fn check_has_data(svg: &str, min_points: usize) -> Result<usize, CliError> {
+    let n = data_points(svg);
+    if n < min_points {
+        return Err(CliError::internal(format!(
+            "figure draws {n} distinct data points (expected at least {min_points}): an empty axis?"
+        )));
+    }
+    Ok(n)
+}

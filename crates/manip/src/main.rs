@@ -6,6 +6,7 @@
 mod cmd;
 mod error;
 mod figure;
+mod replay;
 mod report;
 
 use clap::{Parser, Subcommand};

@@ -3,6 +3,8 @@
 //! previous report intact (issue 8).
 
 use crate::error::CliError;
+use crate::figure;
+use crate::replay::{self, Replay};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::fs;
@@ -50,7 +52,12 @@ pub struct Section {
 pub struct Report {
     /// The sections, in order.
     pub sections: Vec<Section>,
+    /// The replay of one manipulation run, shown by the page's player after the sections.
+    pub replay: Option<Replay>,
 }
+
+/// Fewest distinct data points a figure must draw ([`figure::check_has_data`]).
+pub const MIN_FIGURE_POINTS: usize = 2;
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -60,7 +67,8 @@ fn escape(s: &str) -> String {
 }
 
 impl Report {
-    /// The `results.json` document: one key per section plus the figure list.
+    /// The `results.json` document: one key per section plus the figure list, and a summary
+    /// of the replay (`null` without one). Its JSON Schema is `crates/manip/schema/results.schema.json`.
     pub fn results_json(&self) -> Value {
         let mut sections = serde_json::Map::new();
         for s in &self.sections {
@@ -73,9 +81,18 @@ impl Report {
                 }),
             );
         }
+        let replay = self.replay.as_ref().map(|r| {
+            json!({
+                "title": r.title,
+                "units": r.units,
+                "frames": r.frames.len(),
+                "duration": r.duration(),
+            })
+        });
         json!({
             "generator": concat!("manip ", env!("CARGO_PKG_VERSION")),
             "sections": Value::Object(sections),
+            "replay": replay,
         })
     }
 
@@ -88,11 +105,20 @@ impl Report {
             "body{font-family:sans-serif;max-width:64em;margin:2em auto;padding:0 1em;color:#222}",
             "figure{margin:1em 0}figure img{max-width:100%;border:1px solid #ddd}",
             "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2em .6em}",
-            "nav a{margin-right:1em}</style></head><body>\n",
+            "nav a{margin-right:1em}"
+        ));
+        if self.replay.is_some() {
+            h.push_str(replay::PLAYER_CSS);
+        }
+        h.push_str(concat!(
+            "</style></head><body>\n",
             "<h1>manip: the dissertation's figures and tables, remade</h1>\n<nav>"
         ));
         for s in &self.sections {
             let _ = write!(h, "<a href=\"#{}\">{}</a>", escape(&s.id), escape(&s.title));
+        }
+        if self.replay.is_some() {
+            h.push_str("<a href=\"#replay\">Replay</a>");
         }
         h.push_str("</nav>\n");
         for s in &self.sections {
@@ -131,12 +157,83 @@ impl Report {
             }
             h.push_str("</section>\n");
         }
+        if let Some(r) = &self.replay {
+            match replay::player_html(r) {
+                Ok(p) => h.push_str(&p),
+                Err(e) => {
+                    let _ = writeln!(
+                        h,
+                        "<section id=\"replay\"><h2>Replay</h2><p>The replay cannot be shown: {}</p></section>",
+                        escape(&e.to_string())
+                    );
+                }
+            }
+        }
         h.push_str("</body></html>\n");
         h
     }
 
+    /// Check the report before it is written: section ids unique and usable as anchors and
+    /// keys, figure files unique plain `.svg` names, every figure showing at least
+    /// [`MIN_FIGURE_POINTS`] data points, the replay drawable ([`Replay::check`]).
+    pub fn check(&self) -> Result<(), CliError> {
+        let mut ids = std::collections::HashSet::new();
+        let mut files = std::collections::HashSet::new();
+        for s in &self.sections {
+            let id_ok =
+                s.id.chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_alphanumeric())
+                    && s.id
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+            if !id_ok || s.id == "replay" {
+                return Err(CliError::internal(format!(
+                    "section id '{}': expected a letter or digit, then letters, digits, '-', '_' or '.' \
+                     (and not 'replay')",
+                    s.id
+                )));
+            }
+            if !ids.insert(s.id.as_str()) {
+                return Err(CliError::internal(format!(
+                    "section id '{}' used twice (expected unique ids)",
+                    s.id
+                )));
+            }
+            for f in &s.figures {
+                let name_ok = f.file.ends_with(".svg")
+                    && f.file.len() > 4
+                    && !f.file.starts_with('.')
+                    && f.file
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+                if !name_ok {
+                    return Err(CliError::internal(format!(
+                        "figure file '{}' in section '{}': expected a plain name ending in .svg",
+                        f.file, s.id
+                    )));
+                }
+                if !files.insert(f.file.as_str()) {
+                    return Err(CliError::internal(format!(
+                        "figure file '{}' used twice (second time in section '{}')",
+                        f.file, s.id
+                    )));
+                }
+                figure::check_has_data(&f.svg, MIN_FIGURE_POINTS).map_err(|e| {
+                    CliError::internal(format!("figure '{}' in section '{}': {e}", f.file, s.id))
+                })?;
+            }
+        }
+        if let Some(r) = &self.replay {
+            r.check()?;
+        }
+        Ok(())
+    }
+
     /// Write the report into `out`, replacing what was there only once everything is written.
+    /// Fails without touching `out` if [`Report::check`] fails.
     pub fn write(&self, out: &Path) -> Result<(), CliError> {
+        self.check()?;
         let io = |what: &str, p: &Path, e: std::io::Error| {
             CliError::internal(format!("{what} {}: {e}", p.display()))
         };

@@ -95,8 +95,11 @@ fn color(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
+/// A closed interval of plot units, (low, high).
+type Span = (f64, f64);
+
 /// The data range of all series, padded by 5 % (and widened to square cells if asked).
-fn bounds(plot: &Plot) -> Result<((f64, f64), (f64, f64)), CliError> {
+fn bounds(plot: &Plot) -> Result<(Span, Span), CliError> {
     let mut it = plot.series.iter().flat_map(|s| s.points.iter().copied());
     let first = it
         .next()

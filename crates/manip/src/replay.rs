@@ -129,7 +129,7 @@ impl Replay {
                 }
             }
             for (k, tip) in f.fingertips.iter().enumerate() {
-                if !finite3(&tip.centre) || !(tip.radius.is_finite() && tip.radius > 0.0) {
+                if !finite3(&tip.centre) || !tip.radius.is_finite() || tip.radius <= 0.0 {
                     return Err(bad(
                         i,
                         format!(
@@ -140,7 +140,7 @@ impl Replay {
                 }
             }
             let o = &f.object;
-            if !finite3(&o.centre) || !(o.size.is_finite() && o.size > 0.0) {
+            if !finite3(&o.centre) || !o.size.is_finite() || o.size <= 0.0 {
                 return Err(bad(
                     i,
                     format!(
@@ -161,8 +161,7 @@ impl Replay {
             let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
                 - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
                 + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
-            // `!(a <= b)` also rejects NaN.
-            if !(err <= ROTATION_TOL) || !(det > 0.0) {
+            if !r.iter().flatten().all(|v| v.is_finite()) || err > ROTATION_TOL || det <= 0.0 {
                 return Err(bad(
                     i,
                     format!(
@@ -213,7 +212,7 @@ pub fn player_html(replay: &Replay) -> Result<String, CliError> {
         h,
         concat!(
             "<section id=\"replay\"><h2>Replay: {title}</h2>\n",
-            "<p>The run seen from the top (x–y) and from the side (x–z); lengths in {units}. ",
+            "<p>The run seen from the top (x–y) and from the side (x–z); unit of length: {units}. ",
             "Arms are drawn as their joint polylines, fingertips as circles of their radius, ",
             "the object with its body axes (x red, y green, z blue) or its cube edges.</p>\n",
             "<div class=\"replay-controls\">",

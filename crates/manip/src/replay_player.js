@@ -1,6 +1,7 @@
 // The replay player of the manip report (crates/manip/src/replay.rs): draws one frame of the
 // replay in #replay-data into the top (x-y) and side (x-z) SVG views, with play/pause and a
-// slider. Our own code; nothing is fetched. `#frame=N` in the URL selects frame N.
+// slider. Our own code; nothing is fetched. `#frame=N` in the URL selects frame N, and
+// `#frame=N&play` starts playing from there.
 (function () {
   "use strict";
   var NS = "http://www.w3.org/2000/svg";
@@ -181,8 +182,10 @@
       status.setAttribute("data-replay-ok", "true");
     };
 
-    var tick = function (now) {
+    // Timers rather than animation frames: they also run where nothing is painted (headless).
+    var tick = function () {
       if (!playing) { return; }
+      var now = performance.now();
       var i = current;
       if (speed > 0) {
         var t = startT + (now - startWall) / 1000 * speed;
@@ -192,14 +195,14 @@
       }
       if (i !== current) { show(i); }
       if (current >= frames.length - 1) { pause(); return; }
-      window.requestAnimationFrame(tick);
+      window.setTimeout(tick, 40);
     };
     var pause = function () { playing = false; button.textContent = "Play"; };
     var play = function () {
       if (current >= frames.length - 1) { show(0); }
       playing = true; button.textContent = "Pause";
       startWall = performance.now(); startT = frames[current].t;
-      window.requestAnimationFrame(tick);
+      window.setTimeout(tick, 40);
     };
     button.addEventListener("click", function () { if (playing) { pause(); } else { play(); } });
     slider.addEventListener("input", function () { pause(); show(parseInt(slider.value, 10)); });
@@ -209,6 +212,15 @@
     };
     window.addEventListener("hashchange", function () { pause(); show(fromHash()); });
     show(fromHash());
+    // A link to a frame shows the player.
+    // `#frame=N&play` also starts playing.
+    if (/(^#|&)play\b/.test(window.location.hash)) { play(); }
+    var toPlayer = function () { document.getElementById("replay").scrollIntoView(); };
+    if (/frame=/.test(window.location.hash)) {
+      toPlayer();
+      // Again once the figures above have loaded and moved it.
+      window.addEventListener("load", toPlayer);
+    }
   } catch (e) {
     fail(e);
     throw e;

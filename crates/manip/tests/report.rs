@@ -1,7 +1,7 @@
 //! The report (src/report.rs), the replay type (src/replay.rs) and the figure data check
 //! (src/figure.rs): results.json against its schema, figures that must show data, the
 //! atomic writer, and the replay's JSON and HTML (issue 8).
-#![allow(clippy::unwrap_used, clippy::expect_used, dead_code)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, dead_code)]
 
 #[path = "../src/error.rs"]
 mod error;
@@ -296,7 +296,8 @@ fn replay_json_rejects_unknown_fields() {
 #[test]
 fn replay_check_names_what_is_wrong() {
     let ok = demo(ObjectKind::Ball);
-    let cases: Vec<(Box<dyn Fn(&mut Replay)>, &str)> = vec![
+    type Mutation = Box<dyn Fn(&mut Replay)>;
+    let cases: Vec<(Mutation, &str)> = vec![
         (Box::new(|r| r.frames.clear()), "no frames"),
         (Box::new(|r| r.frames[3].t = 0.0), "time"),
         (Box::new(|r| r.frames[2].t = f64::NAN), "time"),
@@ -312,6 +313,10 @@ fn replay_check_names_what_is_wrong() {
         (Box::new(|r| r.frames[5].object.size = -1.0), "size"),
         (
             Box::new(|r| r.frames[4].object.rotation[0][0] = 1.1),
+            "not a rotation",
+        ),
+        (
+            Box::new(|r| r.frames[4].object.rotation[1][2] = f64::NAN),
             "not a rotation",
         ),
         (
@@ -340,9 +345,9 @@ fn cube_corners_are_a_cube_of_the_edge_length() {
     let d = |a: [f64; 3], b: [f64; 3]| {
         ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
     };
-    for i in 0..8 {
-        for j in 0..8 {
-            let bits = (i ^ j as usize).count_ones();
+    for i in 0..8_usize {
+        for j in 0..8_usize {
+            let bits = (i ^ j).count_ones();
             let want = o.size * f64::from(bits).sqrt();
             assert!((d(c[i], c[j]) - want).abs() < 1e-12, "{i} {j}");
         }

@@ -429,3 +429,48 @@ fn a_bad_replay_is_not_written() {
     // index_html alone still renders, saying why the replay is missing.
     assert!(r.index_html().contains("The replay cannot be shown"));
 }
+
+// ---- what `manip run` writes -----------------------------------------------------------------
+
+/// `manip run --quick` end to end: results.json follows the schema, every figure it lists is
+/// written and shows data, and every image the page shows is there. The suite grows as the
+/// crates land; this test checks whatever it writes.
+#[test]
+fn manip_run_quick_writes_a_valid_report() {
+    let dir = TempDir::new("run");
+    let out = dir.0.join("report");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_manip"))
+        .args(["run", "--quick", "--out"])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success(), "manip run --quick failed: {status}");
+    let doc: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let e = errors(&validator(), &doc);
+    assert!(e.is_empty(), "{e:?}");
+    let mut listed = 0;
+    for (id, section) in doc["sections"].as_object().unwrap() {
+        for f in section["figures"].as_array().unwrap() {
+            let f = f.as_str().unwrap();
+            let svg = std::fs::read_to_string(out.join(f))
+                .unwrap_or_else(|e| panic!("section {id}: figure {f}: {e}"));
+            let n = check_has_data(&svg, report::MIN_FIGURE_POINTS)
+                .unwrap_or_else(|e| panic!("section {id}: figure {f}: {e}"));
+            println!("{id}/{f}: {n} data points");
+            listed += 1;
+        }
+    }
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    let mut shown = 0;
+    for part in html.split("<img src=\"").skip(1) {
+        let src = &part[..part.find('"').unwrap()];
+        assert!(out.join(src).is_file(), "index.html shows missing {src}");
+        shown += 1;
+    }
+    assert_eq!(
+        shown, listed,
+        "the page and results.json list different figures"
+    );
+}

@@ -424,69 +424,77 @@ fn a_broken_replay_shows_in_the_status_and_the_console() {
     });
 }
 
+/// Take a 1200 × 900 screenshot of the player alone at `#frame=20` and check it is not
+/// blank: enough non-white pixels, enough saturated ones (arms, fingertips, axes), and arm 0's
+/// blue. The PNG is kept at target/tmp/replay-screenshot-{tag}.png for a person to look at.
+fn check_screenshot(bin: &Path, tag: &str, replay: Replay) {
+    let dir = TempDir::new("browser-shot");
+    // The player alone, so that every coloured pixel is the replay's.
+    let page = write_report_with(&dir.0, replay, false);
+    let shot =
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("replay-screenshot-{tag}.png"));
+    let _ = std::fs::remove_file(&shot);
+    let run = run_chromium(
+        bin,
+        &[
+            format!("--screenshot={}", shot.display()),
+            "--window-size=1200,900".into(),
+            "--hide-scrollbars".into(),
+        ],
+        &file_url(&page, "#frame=20"),
+    );
+    let console = console_lines(&run.stderr);
+    assert!(console.is_empty(), "console messages: {console:#?}");
+    let decoder = png::Decoder::new(std::fs::File::open(&shot).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), (1200, 900));
+    let channels = info.color_type.samples();
+    assert!(
+        channels >= 3,
+        "colour PNG expected, got {:?}",
+        info.color_type
+    );
+    let px: Vec<[u8; 3]> = buf[..info.buffer_size()]
+        .chunks(channels)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    let total = px.len();
+    let non_white = px.iter().filter(|p| p.iter().any(|&v| v < 240)).count();
+    // Saturated pixels: the arms, fingertips and axes, not text or grid.
+    let colourful = px
+        .iter()
+        .filter(|p| {
+            let (lo, hi) = (p.iter().min().unwrap(), p.iter().max().unwrap());
+            hi - lo > 80
+        })
+        .count();
+    // Arm 0's blue (#1f77b4), give or take antialiasing.
+    let blue = px
+        .iter()
+        .filter(|p| {
+            (i32::from(p[0]) - 31).abs() < 40
+                && (i32::from(p[1]) - 119).abs() < 40
+                && (i32::from(p[2]) - 180).abs() < 40
+        })
+        .count();
+    println!(
+        "screenshot {}: {total} px, {non_white} not white, {colourful} colourful, {blue} arm-0 blue",
+        shot.display()
+    );
+    assert!(non_white * 100 > total * 2, "page nearly blank");
+    assert!(
+        colourful > 2000,
+        "replay not drawn ({colourful} colourful px)"
+    );
+    assert!(blue > 200, "arm 0 not drawn ({blue} px)");
+}
+
 #[test]
 fn the_screenshot_is_not_blank() {
     with_chromium("the_screenshot_is_not_blank", |bin| {
-        let dir = TempDir::new("browser-shot");
-        // The player alone, so that every coloured pixel is the replay's.
-        let page = write_report_with(&dir.0, demo(ObjectKind::Ball), false);
-        // Kept for a person to look at: target/tmp/replay-screenshot.png.
-        let shot = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("replay-screenshot.png");
-        let _ = std::fs::remove_file(&shot);
-        let run = run_chromium(
-            bin,
-            &[
-                format!("--screenshot={}", shot.display()),
-                "--window-size=1200,900".into(),
-                "--hide-scrollbars".into(),
-            ],
-            &file_url(&page, "#frame=20"),
-        );
-        let console = console_lines(&run.stderr);
-        assert!(console.is_empty(), "console messages: {console:#?}");
-        let decoder = png::Decoder::new(std::fs::File::open(&shot).unwrap());
-        let mut reader = decoder.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut buf).unwrap();
-        assert_eq!((info.width, info.height), (1200, 900));
-        let channels = info.color_type.samples();
-        assert!(
-            channels >= 3,
-            "colour PNG expected, got {:?}",
-            info.color_type
-        );
-        let px: Vec<[u8; 3]> = buf[..info.buffer_size()]
-            .chunks(channels)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect();
-        let total = px.len();
-        let non_white = px.iter().filter(|p| p.iter().any(|&v| v < 240)).count();
-        // Saturated pixels: the arms, fingertips and axes, not text or grid.
-        let colourful = px
-            .iter()
-            .filter(|p| {
-                let (lo, hi) = (p.iter().min().unwrap(), p.iter().max().unwrap());
-                hi - lo > 80
-            })
-            .count();
-        // Arm 0's blue (#1f77b4), give or take antialiasing.
-        let blue = px
-            .iter()
-            .filter(|p| {
-                (i32::from(p[0]) - 31).abs() < 40
-                    && (i32::from(p[1]) - 119).abs() < 40
-                    && (i32::from(p[2]) - 180).abs() < 40
-            })
-            .count();
-        println!(
-            "screenshot {}: {total} px, {non_white} not white, {colourful} colourful, {blue} arm-0 blue",
-            shot.display()
-        );
-        assert!(non_white * 100 > total * 2, "page nearly blank");
-        assert!(
-            colourful > 2000,
-            "replay not drawn ({colourful} colourful px)"
-        );
-        assert!(blue > 200, "arm 0 not drawn ({blue} px)");
+        check_screenshot(bin, "ball", demo(ObjectKind::Ball));
+        check_screenshot(bin, "cube", demo(ObjectKind::Cube));
     });
 }

@@ -80,33 +80,77 @@ fn apt_install() -> Result<(), String> {
     }
 }
 
+/// Can this Chromium load a trivial page at all? (A browser that cannot start here — missing
+/// libraries, no /dev/shm — is "cannot be had", not a failure of our page.)
+fn probe(bin: &Path) -> Result<PathBuf, String> {
+    let dir = TempDir::new("chromium-probe");
+    let page = dir.0.join("probe.html");
+    std::fs::write(
+        &page,
+        "<!DOCTYPE html><p id=\"probe\">chromium-probe-ok</p>",
+    )
+    .map_err(|e| e.to_string())?;
+    let out = Command::new(bin)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+        ])
+        .arg(format!(
+            "--user-data-dir={}",
+            dir.0.join("profile").display()
+        ))
+        .arg("--dump-dom")
+        .arg(format!("file://{}", page.display()))
+        .stdin(Stdio::null())
+        .output()
+        .map_err(|e| format!("cannot start {}: {e}", bin.display()))?;
+    if String::from_utf8_lossy(&out.stdout).contains("chromium-probe-ok") {
+        Ok(bin.to_path_buf())
+    } else {
+        let err = String::from_utf8_lossy(&out.stderr);
+        let tail: Vec<&str> = err.lines().rev().take(5).collect();
+        Err(format!(
+            "{} cannot load a page ({}): {}",
+            bin.display(),
+            out.status,
+            tail.join(" | ")
+        ))
+    }
+}
+
 /// The Chromium binary, or why the browser tests are skipped.
 fn chromium() -> &'static Result<PathBuf, String> {
     static BIN: OnceLock<Result<PathBuf, String>> = OnceLock::new();
-    BIN.get_or_init(|| {
-        if std::env::var_os("MANIP_SKIP_BROWSER").is_some() {
-            return Err("MANIP_SKIP_BROWSER is set".into());
-        }
-        if let Some(p) = find_chromium() {
-            return Ok(p);
-        }
-        if std::env::var_os("MANIP_NO_BROWSER_INSTALL").is_some() {
-            return Err("chromium not found and MANIP_NO_BROWSER_INSTALL is set".into());
-        }
-        let root = Command::new("id")
-            .arg("-u")
-            .output()
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
-            .unwrap_or(false);
-        if !root || on_path("apt-get").is_none() {
-            return Err(
-                "chromium not found, and cannot install it (needs root and apt-get)".into(),
-            );
-        }
-        eprintln!("report_browser: chromium not found; installing it with apt-get …");
-        apt_install()?;
-        find_chromium().ok_or_else(|| "apt-get installed chromium but it is not on PATH".into())
-    })
+    BIN.get_or_init(|| find_or_install().and_then(|p| probe(&p)))
+}
+
+/// Find Chromium, or install it with apt-get where allowed.
+fn find_or_install() -> Result<PathBuf, String> {
+    if std::env::var_os("MANIP_SKIP_BROWSER").is_some() {
+        return Err("MANIP_SKIP_BROWSER is set".into());
+    }
+    if let Some(p) = find_chromium() {
+        return Ok(p);
+    }
+    if std::env::var_os("MANIP_NO_BROWSER_INSTALL").is_some() {
+        return Err("chromium not found and MANIP_NO_BROWSER_INSTALL is set".into());
+    }
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
+        .unwrap_or(false);
+    if !root || on_path("apt-get").is_none() {
+        return Err("chromium not found, and cannot install it (needs root and apt-get)".into());
+    }
+    eprintln!("report_browser: chromium not found; installing it with apt-get …");
+    apt_install()?;
+    find_chromium().ok_or_else(|| "apt-get installed chromium but it is not on PATH".into())
 }
 
 /// Run the test body with Chromium, or print why it is skipped.

@@ -3,7 +3,9 @@
 //! [`Replay`] is the player's whole input: a list of [`Frame`]s, each a snapshot of the bench at
 //! one time — the four arms as polylines of joint positions, the fingertips as spheres, the object
 //! (ball or cube) with its pose. It depends on nothing else in the workspace, so any run log can be
-//! converted into it (the test bed's run log is converted by `manip run`).
+//! converted into it (the test bed's run log is to be converted by the `manip run` suite step
+//! that runs a manipulation). The whole replay is embedded in the page, so keep it to a few
+//! thousand frames (subsample a fine-stepped log).
 //!
 //! [`player_html`] turns a replay into an HTML fragment for `index.html`: two inline SVG views
 //! (top, x–y, and side, x–z), play/pause and a time slider, the replay as JSON inside a

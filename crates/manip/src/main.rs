@@ -7,6 +7,7 @@ mod cmd;
 mod error;
 mod figure;
 mod plot;
+mod replay;
 mod report;
 mod suite;
 

@@ -218,6 +218,9 @@ fn svg_attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
 /// `<line>`s, the labels) and the legend (everything from the legend box, the second `<rect>`,
 /// on). So an axis with nothing plotted counts 0 and a series collapsed to one pixel counts 1.
 pub fn data_points(svg: &str) -> usize {
+    if svg.contains(r#"class="data""#) {
+        return classed_data_points(svg);
+    }
     let mut seen = std::collections::HashSet::new();
     let mut rects = 0;
     let key = |x: &str, y: &str| -> Option<(i64, i64)> {
@@ -260,6 +263,42 @@ pub fn data_points(svg: &str) -> usize {
                 }
             }
             _ => {}
+        }
+    }
+    seen.len()
+}
+
+/// Distinct data vertices of an SVG whose data elements are marked `class="data"` (the
+/// hand-drawn panels of [`crate::plot`]): polyline vertices and rectangle centres.
+fn classed_data_points(svg: &str) -> usize {
+    let mut seen = std::collections::HashSet::new();
+    let num = |t: &str, a: &str| svg_attr(t, a).and_then(|v| v.trim().parse::<f64>().ok());
+    for chunk in svg.split('<').skip(1) {
+        let tag = chunk.split('>').next().unwrap_or("");
+        if svg_attr(tag, "class") != Some("data") {
+            continue;
+        }
+        let mut add = |x: f64, y: f64| {
+            #[allow(clippy::cast_possible_truncation)]
+            seen.insert(((x * 10.0).round() as i64, (y * 10.0).round() as i64));
+        };
+        if tag.starts_with("rect") {
+            if let (Some(x), Some(y), Some(w), Some(h)) = (
+                num(tag, "x"),
+                num(tag, "y"),
+                num(tag, "width"),
+                num(tag, "height"),
+            ) {
+                add(x + 0.5 * w, y + 0.5 * h);
+            }
+        } else {
+            for pair in svg_attr(tag, "points").unwrap_or("").split_whitespace() {
+                if let Some((x, y)) = pair.split_once(',') {
+                    if let (Ok(x), Ok(y)) = (x.parse::<f64>(), y.parse::<f64>()) {
+                        add(x, y);
+                    }
+                }
+            }
         }
     }
     seen.len()

@@ -3,16 +3,9 @@
 //! Every subcommand accepts `--json` and then prints exactly one JSON document on stdout.
 //! Errors go to stderr; the exit code is 2 for bad input and 1 for an internal failure.
 
-mod cmd;
-mod error;
-mod figure;
-mod plot;
-mod replay;
-mod report;
-mod suite;
-
 use clap::{Parser, Subcommand};
 use error::CliError;
+use manip::{cmd, error};
 
 /// Dexterous manipulation with touch: Lie-bracket steering, screw kinematics, rolling contact,
 /// fuzzy control and a simulated four-arm test bed.

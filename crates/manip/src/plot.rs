@@ -124,15 +124,33 @@ impl Svg {
         );
     }
 
+    /// A filled rectangle that draws data (a heat-map cell), marked `class="data"`.
+    pub fn data_rect(&mut self, x: f64, y: f64, w: f64, h: f64, fill: &str) {
+        let _ = writeln!(
+            self.body,
+            r#"<rect class="data" x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" fill="{fill}"/>"#
+        );
+    }
+
     /// A polyline through page points.
     pub fn polyline(&mut self, pts: &[(f64, f64)], stroke: &str, width: f64) {
+        self.polyline_classed(pts, stroke, width, "");
+    }
+
+    /// A polyline that draws data: marked `class="data"` so the report's check
+    /// ([`crate::figure::data_points`]) counts it and nothing else.
+    pub fn data_polyline(&mut self, pts: &[(f64, f64)], stroke: &str, width: f64) {
+        self.polyline_classed(pts, stroke, width, r#" class="data""#);
+    }
+
+    fn polyline_classed(&mut self, pts: &[(f64, f64)], stroke: &str, width: f64, class: &str) {
         let mut p = String::new();
         for (x, y) in pts {
             let _ = write!(p, "{x:.2},{y:.2} ");
         }
         let _ = writeln!(
             self.body,
-            r#"<polyline points="{}" fill="none" stroke="{stroke}" stroke-width="{width}"/>"#,
+            r#"<polyline{class} points="{}" fill="none" stroke="{stroke}" stroke-width="{width}"/>"#,
             p.trim_end()
         );
     }
@@ -185,7 +203,7 @@ impl Svg {
         ) in series.iter().enumerate()
         {
             let page: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| f.map(x, y)).collect();
-            self.polyline(&page, colour, 1.6);
+            self.data_polyline(&page, colour, 1.6);
             let lx = f.x + 6.0 + 48.0 * i as f64;
             self.polyline(&[(lx, f.y + 10.0), (lx + 12.0, f.y + 10.0)], colour, 2.0);
             self.text(lx + 14.0, f.y + 13.5, 9.0, "start", label);
@@ -215,7 +233,7 @@ impl Svg {
                 };
                 let x = f.x + i as f64 * cw;
                 let y = f.y + f.h - (j + 1) as f64 * ch;
-                self.rect(x, y, cw + 0.3, ch + 0.3, &fill);
+                self.data_rect(x, y, cw + 0.3, ch + 0.3, &fill);
             }
         }
         self.axes(f, title, xlabel, ylabel);

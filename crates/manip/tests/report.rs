@@ -1,16 +1,11 @@
 //! The report (src/report.rs), the replay type (src/replay.rs) and the figure data check
 //! (src/figure.rs): results.json against its schema, figures that must show data, the
 //! atomic writer, and the replay's JSON and HTML (issue 8).
-#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, dead_code)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-#[path = "../src/error.rs"]
-mod error;
-#[path = "../src/figure.rs"]
-mod figure;
-#[path = "../src/replay.rs"]
-mod replay;
-#[path = "../src/report.rs"]
-mod report;
+use manip::figure;
+use manip::replay;
+use manip::report;
 
 mod common;
 

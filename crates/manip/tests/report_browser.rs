@@ -6,16 +6,11 @@
 //! `apt-get install -y chromium` when running as root (after `apt-get update` if the first try
 //! fails). Where it cannot be had the tests print `SKIPPED: …` and pass. Set
 //! `MANIP_SKIP_BROWSER=1` to skip them, `MANIP_NO_BROWSER_INSTALL=1` to forbid the install.
-#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, dead_code)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-#[path = "../src/error.rs"]
-mod error;
-#[path = "../src/figure.rs"]
-mod figure;
-#[path = "../src/replay.rs"]
-mod replay;
-#[path = "../src/report.rs"]
-mod report;
+use manip::figure;
+use manip::replay;
+use manip::report;
 
 mod common;
 

@@ -1,9 +1,8 @@
-//! Test-only helpers shared by tests/report.rs and tests/report_browser.rs: the crate's modules
-//! are included by path (manip is a binary crate), and synthetic replays are built here — never
+//! Test-only helpers shared by tests/report.rs and tests/report_browser.rs: synthetic replays are built here — never
 //! in the product.
 #![allow(dead_code)]
 
-use crate::replay::{Fingertip, Frame, Object, ObjectKind, Replay};
+use manip::replay::{Fingertip, Frame, Object, ObjectKind, Replay};
 use std::path::PathBuf;
 
 /// Rotation by `a` about z, row by row.

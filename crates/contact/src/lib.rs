@@ -1,1 +1,18 @@
-//! The `contact` crate (see docs/architecture.md).
+//! `contact`: surfaces and their geometry, Montana's contact equations and the rolling vector
+//! fields, contact models and wrench bases, the grasp map and hand Jacobian, the constraint
+//! equations 3.19/3.20/3.28, contact coordinates from sensors, compliance by shared space, and
+//! force closure with the ε quality (§3.9, §4.2, §5.2–5.4, §5.10; [MLS94] ch. 5; [Mon88]).
+//! See docs/architecture/contact.md.
+
+pub mod closure;
+pub mod compliance;
+pub mod coords;
+pub mod error;
+pub mod grasp;
+pub mod hull;
+pub mod models;
+pub mod se3;
+pub mod table63;
+
+pub use error::{ContactError, Result};
+pub use models::{ContactModel, Friction};

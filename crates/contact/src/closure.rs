@@ -1,0 +1,120 @@
+//! Force closure and the ε grasp quality ([FC92]; [MLS94] §5.4) — beyond the dissertation,
+//! which assumed force closure (§5.3).
+//!
+//! With each friction cone linearised into rays (`Friction::cone_rays`), the grasp can resist
+//! every wrench iff the origin lies strictly inside the convex hull of the primitive wrenches
+//! w_ij = G_i r_ij (force closure; [MLS94] §5.4, [FC92]). ε is the radius of the largest
+//! ball about the origin inside that hull ([FC92]'s ε_L1 quality, as GraspIt! computes it): the
+//! smallest distance from the origin to a facet. The hull is computed by our beneath-beyond
+//! `hull` module in 6-D on joggled points, so ε is exact to about 1e-6 relative
+//! (docs/decisions/0501). Torques are divided by a length λ (the object's radius
+//! by default) so forces and torques share units, as in GraspIt!.
+
+use crate::error::Result;
+use crate::grasp::{grasp_map, rank, Contact};
+use crate::hull::boundary_distance;
+use crate::models::Friction;
+use crate::se3::adjoint_inv;
+use nalgebra::{DMatrix, Vector6};
+use serde::Serialize;
+
+/// Relative joggle of the primitive wrenches before the hull (see `hull`).
+pub const JOGGLE: f64 = 1e-6;
+
+/// Settings of the analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QualityOptions {
+    /// Friction coefficients shared by all contacts.
+    pub friction: Friction,
+    /// Rays per linearised friction cone (≥ 3; 8 by default).
+    pub edges: usize,
+    /// Torque scale λ: wrenches are (f, τ/λ).
+    pub torque_scale: f64,
+}
+
+impl Default for QualityOptions {
+    fn default() -> Self {
+        Self {
+            friction: Friction::default(),
+            edges: 8,
+            torque_scale: 1.0,
+        }
+    }
+}
+
+/// The outcome of a grasp analysis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GraspQuality {
+    /// Rank of the grasp map G.
+    pub rank: usize,
+    /// Whether the (linearised) grasp is force closure.
+    pub force_closure: bool,
+    /// ε: radius of the largest wrench ball (in (f, τ/λ)) the grasp resists; 0 when not force
+    /// closure.
+    pub epsilon: f64,
+    /// Number of primitive wrenches.
+    pub primitives: usize,
+    /// Number of primitive wrenches the hull search needed (0 when rank < 6).
+    pub hull_points: usize,
+}
+
+/// The primitive wrenches w_ij (object frame, torques scaled by 1/λ), one per cone ray.
+pub fn primitive_wrenches(
+    contacts: &[Contact],
+    opts: &QualityOptions,
+) -> Result<Vec<Vector6<f64>>> {
+    opts.friction.validate()?;
+    if !(opts.torque_scale.is_finite() && opts.torque_scale > 0.0) {
+        return Err(crate::error::bad(
+            "torque_scale",
+            opts.torque_scale,
+            "a length > 0",
+        ));
+    }
+    let mut out = Vec::new();
+    for c in contacts {
+        let adt = adjoint_inv(&c.g_oc).transpose();
+        for r in opts.friction.cone_rays(c.model, opts.edges) {
+            let w = adt * Vector6::from_column_slice(&r);
+            let mut w = w;
+            for k in 3..6 {
+                w[k] /= opts.torque_scale;
+            }
+            out.push(w);
+        }
+    }
+    Ok(out)
+}
+
+/// Rank, force closure and ε of a grasp (see the module doc).
+pub fn grasp_quality(contacts: &[Contact], opts: &QualityOptions) -> Result<GraspQuality> {
+    let g = grasp_map(contacts);
+    let rank_g = rank(&g, 1e-9);
+    let prims = primitive_wrenches(contacts, opts)?;
+    let np = prims.len();
+    let pm = DMatrix::from_fn(6, np, |i, j| prims[j][i]);
+    let rank_p = rank(&pm, 1e-9);
+    if rank_p < 6 || np < 7 {
+        return Ok(GraspQuality {
+            rank: rank_g,
+            force_closure: false,
+            epsilon: 0.0,
+            primitives: np,
+            hull_points: 0,
+        });
+    }
+    let points: Vec<nalgebra::DVector<f64>> = prims
+        .iter()
+        .map(|w| nalgebra::DVector::from_column_slice(w.as_slice()))
+        .collect();
+    let (min_dist, used) = boundary_distance(&points, &nalgebra::DVector::zeros(6), JOGGLE)?;
+    let scale = prims.iter().map(|w| w.norm()).fold(0.0, f64::max);
+    let fc = min_dist > 1e-9 * scale.max(1.0);
+    Ok(GraspQuality {
+        rank: rank_g,
+        force_closure: fc,
+        epsilon: if fc { min_dist } else { 0.0 },
+        primitives: np,
+        hull_points: used,
+    })
+}

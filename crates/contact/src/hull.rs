@@ -1,0 +1,311 @@
+//! Convex hull facets in d dimensions by the beneath-beyond method, enough for ε ([FC92]): the
+//! smallest distance from an interior point to a facet.
+//!
+//! Points are joggled (each coordinate moved by a deterministic pseudo-random amount of
+//! relative size `joggle`, Qhull's "QJ" idea) so that they are in general position and every
+//! facet is a simplex; the facet distances are then exact for the joggled points, i.e. within
+//! about `joggle × (largest coordinate)` of the exact ones (docs/decisions/0501).
+
+use crate::error::{ContactError, Result};
+use nalgebra::{DMatrix, DVector};
+use std::collections::HashMap;
+
+/// One facet: its vertex indices, outward unit normal n and offset o (n·x + o = 0 on the
+/// facet, < 0 inside).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Facet {
+    /// Indices into the input points.
+    pub vertices: Vec<usize>,
+    /// Outward unit normal.
+    pub normal: DVector<f64>,
+    /// Offset: n·x + o = 0 on the facet.
+    pub offset: f64,
+}
+
+/// A hull: its facets and an interior point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hull {
+    /// The facets (all simplices after joggling).
+    pub facets: Vec<Facet>,
+    /// A point strictly inside (the centroid of the first simplex).
+    pub interior: DVector<f64>,
+    /// The joggled points the facets refer to.
+    pub points: Vec<DVector<f64>>,
+}
+
+impl Hull {
+    /// Signed distance of `x` from the hull boundary: min over facets of −(n·x + o); positive
+    /// inside, negative outside (then it is a lower bound on minus the distance).
+    pub fn inner_distance(&self, x: &DVector<f64>) -> f64 {
+        self.facets
+            .iter()
+            .map(|f| -(f.normal.dot(x) + f.offset))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+fn jog(i: usize, k: usize) -> f64 {
+    // SplitMix64 on (i, k): deterministic, in [-1, 1).
+    let mut z = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (k as u64).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+/// The hyperplane through `d` points in R^d: normal by cofactors (the generalised cross
+/// product), oriented away from `inside`.
+fn plane(pts: &[&DVector<f64>], inside: &DVector<f64>) -> Option<(DVector<f64>, f64)> {
+    let d = inside.len();
+    let m = DMatrix::from_fn(d - 1, d, |i, j| pts[i + 1][j] - pts[0][j]);
+    let mut n = DVector::zeros(d);
+    for k in 0..d {
+        let minor = m.clone().remove_column(k);
+        let det = if d == 1 { 1.0 } else { minor.determinant() };
+        n[k] = if k % 2 == 0 { det } else { -det };
+    }
+    let len = n.norm();
+    let scale = m
+        .iter()
+        .map(|x| x.abs())
+        .fold(0.0, f64::max)
+        .powi(d as i32 - 1);
+    if !(len.is_finite() && len > 1e-300 * scale.max(1.0)) {
+        return None;
+    }
+    n /= len;
+    let mut o = -n.dot(pts[0]);
+    if n.dot(inside) + o > 0.0 {
+        n = -n;
+        o = -o;
+    }
+    Some((n, o))
+}
+
+struct Builder {
+    pts: Vec<DVector<f64>>,
+    facets: Vec<Facet>,
+    interior: DVector<f64>,
+    used: Vec<bool>,
+    tol: f64,
+}
+
+impl Builder {
+    /// Joggle the points and build the first simplex (greedily the points farthest from the
+    /// affine span so far).
+    fn new(points: &[DVector<f64>], joggle: f64) -> Result<Self> {
+        let d = points.first().map(|p| p.len()).unwrap_or(0);
+        if d < 2 || points.iter().any(|p| p.len() != d) || points.len() < d + 1 {
+            return Err(ContactError::Hull(format!(
+                "need at least d + 1 points of one dimension d ≥ 2; got {} points of dimension {d}",
+                points.len()
+            )));
+        }
+        let scale = points
+            .iter()
+            .flat_map(|p| p.iter())
+            .map(|x| x.abs())
+            .fold(0.0, f64::max)
+            .max(1e-300);
+        let pts: Vec<DVector<f64>> = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| DVector::from_fn(d, |k, _| p[k] + joggle * scale * jog(i, k)))
+            .collect();
+        let mut simplex = vec![0usize];
+        let mut basis: Vec<DVector<f64>> = Vec::new();
+        let residual = |p: &DVector<f64>, o: &DVector<f64>, basis: &[DVector<f64>]| {
+            let mut r = p - o;
+            for b in basis {
+                let c = r.dot(b);
+                r -= b * c;
+            }
+            r
+        };
+        while simplex.len() < d + 1 {
+            let o = &pts[simplex[0]];
+            let mut best = (0.0, usize::MAX);
+            for (i, p) in pts.iter().enumerate() {
+                let n = residual(p, o, &basis).norm();
+                if n > best.0 {
+                    best = (n, i);
+                }
+            }
+            if best.1 == usize::MAX || best.0 <= 1e-10 * scale {
+                return Err(ContactError::Hull(format!(
+                    "the points span only {} of {d} dimensions",
+                    simplex.len() - 1
+                )));
+            }
+            let r = residual(&pts[best.1], o, &basis);
+            basis.push(r.normalize());
+            simplex.push(best.1);
+        }
+        let interior = simplex
+            .iter()
+            .fold(DVector::zeros(d), |acc, &i| acc + &pts[i])
+            / (d + 1) as f64;
+        let mut facets: Vec<Facet> = Vec::new();
+        for skip in 0..=d {
+            let verts: Vec<usize> = simplex
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| *k != skip)
+                .map(|(_, &i)| i)
+                .collect();
+            let refs: Vec<&DVector<f64>> = verts.iter().map(|&i| &pts[i]).collect();
+            let (normal, offset) = plane(&refs, &interior)
+                .ok_or_else(|| ContactError::Hull("degenerate initial simplex".into()))?;
+            facets.push(Facet {
+                vertices: sorted(verts),
+                normal,
+                offset,
+            });
+        }
+        let mut used = vec![false; pts.len()];
+        for &i in &simplex {
+            used[i] = true;
+        }
+        Ok(Self {
+            pts,
+            facets,
+            interior,
+            used,
+            tol: 1e-12 * scale,
+        })
+    }
+
+    /// Beneath-beyond: add point i, replacing the facets it sees by cones over the horizon.
+    fn add(&mut self, i: usize) {
+        self.used[i] = true;
+        let p = &self.pts[i];
+        let visible: Vec<usize> = (0..self.facets.len())
+            .filter(|&f| self.facets[f].normal.dot(p) + self.facets[f].offset > self.tol)
+            .collect();
+        if visible.is_empty() {
+            return;
+        }
+        // Horizon ridges: (d−1)-subsets of visible facets that occur in exactly one of them.
+        let mut ridges: HashMap<Vec<usize>, usize> = HashMap::new();
+        for &f in &visible {
+            let v = &self.facets[f].vertices;
+            for skip in 0..v.len() {
+                let r: Vec<usize> = v
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != skip)
+                    .map(|(_, &x)| x)
+                    .collect();
+                *ridges.entry(r).or_insert(0) += 1;
+            }
+        }
+        let mut new_facets = Vec::new();
+        for (r, count) in ridges {
+            if count != 1 {
+                continue;
+            }
+            let mut verts = r;
+            verts.push(i);
+            let refs: Vec<&DVector<f64>> = verts.iter().map(|&k| &self.pts[k]).collect();
+            if let Some((normal, offset)) = plane(&refs, &self.interior) {
+                new_facets.push(Facet {
+                    vertices: sorted(verts),
+                    normal,
+                    offset,
+                });
+            }
+        }
+        for &f in visible.iter().rev() {
+            self.facets.swap_remove(f);
+        }
+        self.facets.extend(new_facets);
+    }
+}
+
+/// The convex hull of `points` (all of one dimension d ≥ 2), joggled by `joggle` (relative).
+/// Errors when the points do not span d dimensions.
+pub fn convex_hull(points: &[DVector<f64>], joggle: f64) -> Result<Hull> {
+    let mut b = Builder::new(points, joggle)?;
+    for i in 0..b.pts.len() {
+        if !b.used[i] {
+            b.add(i);
+        }
+    }
+    Ok(Hull {
+        facets: b.facets,
+        interior: b.interior,
+        points: b.pts,
+    })
+}
+
+/// The signed distance from `x` to the boundary of the hull of `points`, positive when `x` is
+/// strictly inside, without building the whole hull: an expanding-polytope search
+/// (like GJK/EPA) that grows a sub-hull Q only by the support points of its nearest facet.
+/// When the support of all points in that facet's normal does not pass the facet, the facet's
+/// hyperplane supports the full hull, so its distance is the answer (Q ⊂ hull gives the other
+/// bound). Returns (distance, number of points used).
+pub fn boundary_distance(
+    points: &[DVector<f64>],
+    x: &DVector<f64>,
+    joggle: f64,
+) -> Result<(f64, usize)> {
+    let mut b = Builder::new(points, joggle)?;
+    // Seed with the extreme points along ± each axis: a cheap start near the final shape.
+    let d = x.len();
+    for k in 0..d {
+        for s in [1.0, -1.0] {
+            let j = argmax(&b.pts, |p| s * p[k]);
+            if !b.used[j] {
+                b.add(j);
+            }
+        }
+    }
+    loop {
+        let (fi, dist) = b
+            .facets
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (i, -(f.normal.dot(x) + f.offset)))
+            .fold((usize::MAX, f64::INFINITY), |acc, v| {
+                if v.1 < acc.1 {
+                    v
+                } else {
+                    acc
+                }
+            });
+        if fi == usize::MAX {
+            return Err(ContactError::Hull("sub-hull has no facets".into()));
+        }
+        let n = b.facets[fi].normal.clone();
+        let o = b.facets[fi].offset;
+        let j = argmax(&b.pts, |p| n.dot(p));
+        let beyond = n.dot(&b.pts[j]) + o;
+        if beyond <= b.tol {
+            let used = b.used.iter().filter(|&&u| u).count();
+            return Ok((dist, used));
+        }
+        if b.used[j] {
+            return Err(ContactError::Hull(format!(
+                "inconsistent sub-hull: a used point lies {beyond:e} beyond its facet (raise the joggle)"
+            )));
+        }
+        b.add(j);
+    }
+}
+
+fn argmax(pts: &[DVector<f64>], f: impl Fn(&DVector<f64>) -> f64) -> usize {
+    let mut best = (f64::NEG_INFINITY, 0);
+    for (i, p) in pts.iter().enumerate() {
+        let v = f(p);
+        if v > best.0 {
+            best = (v, i);
+        }
+    }
+    best.1
+}
+
+fn sorted(mut v: Vec<usize>) -> Vec<usize> {
+    v.sort_unstable();
+    v
+}

@@ -24,6 +24,10 @@ enum Command {
     Run(cmd::run::Args),
     /// Lie brackets of a system: P. Hall basis, values, involutive closure, rank condition.
     Lie(cmd::lie::Args),
+    /// Forward kinematics: the tool pose of a robot at given joints.
+    Fk(cmd::fk::Args),
+    /// Inverse kinematics: all joint solutions of a pose (analytic for the PUMA 560).
+    Ik(cmd::ik::Args),
 }
 
 fn main() {
@@ -31,6 +35,8 @@ fn main() {
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),
         Command::Lie(args) => cmd::lie::run(&args),
+        Command::Fk(args) => cmd::fk::run(&args),
+        Command::Ik(args) => cmd::ik::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

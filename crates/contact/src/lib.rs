@@ -10,8 +10,11 @@ pub mod coords;
 pub mod error;
 pub mod grasp;
 pub mod hull;
+pub mod jet;
 pub mod models;
+pub mod rolling;
 pub mod se3;
+pub mod surface;
 pub mod table63;
 
 pub use error::{ContactError, Result};

@@ -25,7 +25,7 @@ pub fn object_contact_point(
 /// being θ about the unit axis ω. Errors on a zero axis.
 pub fn unrotate(p: &Vector3<f64>, axis: &Vector3<f64>, theta: f64) -> Result<Vector3<f64>> {
     let n = axis.norm();
-    if !(n.is_finite() && n > 1e-12) || !theta.is_finite() {
+    if !(n.is_finite() && n > 1e-12 && theta.is_finite()) {
         return Err(bad(
             "rotation axis norm",
             n,

@@ -171,7 +171,9 @@ impl ContactPair {
             .map(|x| x.abs())
             .fold(0.0, f64::max)
             .powi(2);
-        if !(det.abs() > 1e-12 * scale.max(1e-300)) || out.iter().any(|x| !x.is_finite()) {
+        if det.abs().partial_cmp(&(1e-12 * scale.max(1e-300))) != Some(std::cmp::Ordering::Greater)
+            || out.iter().any(|x| !x.is_finite())
+        {
             return Err(ContactError::CurvatureSingular {
                 det,
                 at: format!("{state:?}"),

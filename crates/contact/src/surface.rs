@@ -341,6 +341,7 @@ impl Surface {
 
     /// Closed-form M, K, T where the chart has them as printed (§4.2: the sphere and the plane;
     /// also the cylinder); used to build tidy symbolic rolling fields. `None` for others.
+    #[allow(clippy::type_complexity)]
     pub fn closed_form<S: Scalar>(
         &self,
         u: S,

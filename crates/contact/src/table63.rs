@@ -51,7 +51,7 @@ pub fn contact_from_point_normal(
     model: ContactModel,
 ) -> Result<Contact> {
     let nn = n_out.norm();
-    if !(nn.is_finite() && nn > 1e-12) || !p.iter().all(|c| c.is_finite()) {
+    if !(nn.is_finite() && nn > 1e-12 && p.iter().all(|c| c.is_finite())) {
         return Err(ContactError::Input(format!(
             "contact at {p:?}: normal {n_out:?} must be a finite non-zero vector and the point finite"
         )));

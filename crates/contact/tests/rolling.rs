@@ -16,11 +16,17 @@ fn eval(f: &dyn VectorField, x: &[f64; 5]) -> [f64; 5] {
 }
 
 fn close(a: &[f64; 5], b: &[f64; 5], tol: f64) -> bool {
-    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol * (1.0 + y.abs()))
+    a.iter()
+        .zip(b)
+        .all(|(x, y)| (x - y).abs() <= tol * (1.0 + y.abs()))
 }
 
-const STATES: [[f64; 5]; 4] =
-    [[0.0, 0.0, 0.0, 0.0, 0.0], [0.3, -0.7, 0.2, 1.1, 0.4], [-0.8, 2.0, -0.5, -2.5, -1.9], [1.1, 0.1, 0.9, 0.3, 2.8]];
+const STATES: [[f64; 5]; 4] = [
+    [0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.3, -0.7, 0.2, 1.1, 0.4],
+    [-0.8, 2.0, -0.5, -2.5, -1.9],
+    [1.1, 0.1, 0.9, 0.3, 2.8],
+];
 
 #[test]
 fn sphere_on_plane_is_eq_4_4() {
@@ -40,7 +46,10 @@ fn sphere_on_plane_is_eq_4_4() {
         ];
         for (i, w) in want.iter().enumerate() {
             let got = eval(sys.field(i).unwrap().as_ref(), &x);
-            assert!(close(&got, w, 1e-12), "field {i} at {x:?}: {got:?} vs Eq 4.4 {w:?}");
+            assert!(
+                close(&got, w, 1e-12),
+                "field {i} at {x:?}: {got:?} vs Eq 4.4 {w:?}"
+            );
             let mut vel = [0.0; 6];
             vel[[0, 1, 3, 4, 5][i]] = 1.0;
             let r = pair.rates(&x, &vel).unwrap();
@@ -54,8 +63,12 @@ fn sphere_on_plane_is_eq_5_2_with_its_brackets() {
     let rf = 1.375;
     let sys = contact::rolling::sphere_plane_system(rf).unwrap();
     let g3 = sys.bracket_of(0, 1).unwrap();
-    let g4 = sys.bracket_field(&lie::hall::Bracket::parse("[g1,[g1,g2]]").unwrap()).unwrap();
-    let g5 = sys.bracket_field(&lie::hall::Bracket::parse("[g2,[g1,g2]]").unwrap()).unwrap();
+    let g4 = sys
+        .bracket_field(&lie::hall::Bracket::parse("[g1,[g1,g2]]").unwrap())
+        .unwrap();
+    let g5 = sys
+        .bracket_field(&lie::hall::Bracket::parse("[g2,[g1,g2]]").unwrap())
+        .unwrap();
     for x in STATES {
         let (uf, psi) = (x[0], x[4]);
         let (s, c) = psi.sin_cos();
@@ -65,13 +78,29 @@ fn sphere_on_plane_is_eq_5_2_with_its_brackets() {
             [1.0, 0.0, rf * c, -rf * s, 0.0],
             [0.0, sec * tan, -rf * s * tan, -rf * c * tan, -sec * sec],
             [0.0, 0.0, rf * c, -rf * s, 0.0],
-            [0.0, sec * (sec * sec + tan * tan), -2.0 * rf * sec * sec * s, -2.0 * rf * c * sec * sec, -2.0 * sec * sec * tan],
+            [
+                0.0,
+                sec * (sec * sec + tan * tan),
+                -2.0 * rf * sec * sec * s,
+                -2.0 * rf * c * sec * sec,
+                -2.0 * sec * sec * tan,
+            ],
         ];
-        let fields: [&dyn VectorField; 5] =
-            [sys.field(0).unwrap().as_ref(), sys.field(1).unwrap().as_ref(), g3.as_ref(), g4.as_ref(), g5.as_ref()];
+        let fields: [&dyn VectorField; 5] = [
+            sys.field(0).unwrap().as_ref(),
+            sys.field(1).unwrap().as_ref(),
+            g3.as_ref(),
+            g4.as_ref(),
+            g5.as_ref(),
+        ];
         for (i, f) in fields.iter().enumerate() {
             let got = eval(*f, &x);
-            assert!(close(&got, &e52[i], 1e-10), "g{} at {x:?}: {got:?} vs Eq 5.2 {:?}", i + 1, e52[i]);
+            assert!(
+                close(&got, &e52[i], 1e-10),
+                "g{} at {x:?}: {got:?} vs Eq 5.2 {:?}",
+                i + 1,
+                e52[i]
+            );
         }
     }
 }
@@ -86,10 +115,28 @@ fn sphere_on_sphere_is_eq_5_3_g1_g2_and_the_derived_bracket() {
         let (uf, uo, psi) = (x[0], x[2], x[4]);
         let (s, c) = psi.sin_cos();
         let (secf, tanf, seco, tano) = (1.0 / uf.cos(), uf.tan(), 1.0 / uo.cos(), uo.tan());
-        let g1 = [0.0, -ro * secf * k, rf * s * k, rf * c * seco * k, (ro * tanf - rf * c * tano) * k];
-        let g2 = [ro * k, 0.0, rf * c * k, -rf * seco * s * k, rf * s * tano * k];
-        assert!(close(&eval(sys.field(0).unwrap().as_ref(), &x), &g1, 1e-12), "g1 at {x:?}");
-        assert!(close(&eval(sys.field(1).unwrap().as_ref(), &x), &g2, 1e-12), "g2 at {x:?}");
+        let g1 = [
+            0.0,
+            -ro * secf * k,
+            rf * s * k,
+            rf * c * seco * k,
+            (ro * tanf - rf * c * tano) * k,
+        ];
+        let g2 = [
+            ro * k,
+            0.0,
+            rf * c * k,
+            -rf * seco * s * k,
+            rf * s * tano * k,
+        ];
+        assert!(
+            close(&eval(sys.field(0).unwrap().as_ref(), &x), &g1, 1e-12),
+            "g1 at {x:?}"
+        );
+        assert!(
+            close(&eval(sys.field(1).unwrap().as_ref(), &x), &g2, 1e-12),
+            "g2 at {x:?}"
+        );
         // [g1, g2]: Eq 5.3's print with the third component's r_f² read as r_f r_o (SPEC.md).
         let k2 = k * k;
         let want = [
@@ -100,7 +147,10 @@ fn sphere_on_sphere_is_eq_5_3_g1_g2_and_the_derived_bracket() {
             (-ro * ro * secf * secf + rf * (rf + ro * c * tanf * tano)) * k2,
         ];
         let got = eval(g3.as_ref(), &x);
-        assert!(close(&got, &want, 1e-10), "[g1,g2] at {x:?}: {got:?} vs {want:?}");
+        assert!(
+            close(&got, &want, 1e-10),
+            "[g1,g2] at {x:?}: {got:?} vs {want:?}"
+        );
     }
 }
 
@@ -126,9 +176,13 @@ fn the_lie_built_ins_agree_with_the_derived_systems() {
 fn singular_curvature_and_off_chart_are_errors() {
     // A plane on a plane: K_f + K̃_o = 0.
     let pp = ContactPair::new(Surface::Plane, Surface::Plane).unwrap();
-    assert!(pp.rates(&[0.0; 5], &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0]).is_err());
+    assert!(pp
+        .rates(&[0.0; 5], &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0])
+        .is_err());
     let sp = ContactPair::sphere_plane(1.0).unwrap();
-    assert!(sp.rates(&[1.6, 0.0, 0.0, 0.0, 0.0], &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0]).is_err());
+    assert!(sp
+        .rates(&[1.6, 0.0, 0.0, 0.0, 0.0], &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0])
+        .is_err());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -136,7 +190,13 @@ fn singular_curvature_and_off_chart_are_errors() {
 
 /// RK4 of the coupled system: Montana's state α and the finger pose g_of = (R, p), driven by
 /// the relative velocity `vel` of l_f w.r.t. l_o: V^b_of = Ad_{g_{f l_f}} vel.
-fn roll(pair: &ContactPair, a0: [f64; 5], vel: [f64; 6], t: f64, steps: usize) -> ([f64; 5], Matrix3<f64>, Vector3<f64>) {
+fn roll(
+    pair: &ContactPair,
+    a0: [f64; 5],
+    vel: [f64; 6],
+    t: f64,
+    steps: usize,
+) -> ([f64; 5], Matrix3<f64>, Vector3<f64>) {
     let g0 = pair.relative_pose(&a0).unwrap();
     let mut a = a0;
     let mut r = g0.rotation.to_rotation_matrix().into_inner();
@@ -185,7 +245,14 @@ fn psi_of(pair: &ContactPair, af: (f64, f64), ao: (f64, f64), r: &Matrix3<f64>) 
     contact::coords::contact_angle(&xo, &xf, &yf)
 }
 
-fn compare(pair: &ContactPair, a: &[f64; 5], af: (f64, f64), ao: (f64, f64), r: &Matrix3<f64>, tol: f64) {
+fn compare(
+    pair: &ContactPair,
+    a: &[f64; 5],
+    af: (f64, f64),
+    ao: (f64, f64),
+    r: &Matrix3<f64>,
+    tol: f64,
+) {
     let psi = psi_of(pair, af, ao, r);
     let geo = [af.0, af.1, ao.0, ao.1, psi];
     for i in 0..5 {
@@ -194,7 +261,10 @@ fn compare(pair: &ContactPair, a: &[f64; 5], af: (f64, f64), ao: (f64, f64), r: 
         } else {
             a[i] - geo[i]
         };
-        assert!(d.abs() < tol, "component {i}: integrated {a:?} vs geometric {geo:?}");
+        assert!(
+            d.abs() < tol,
+            "component {i}: integrated {a:?} vs geometric {geo:?}"
+        );
     }
 }
 
@@ -222,17 +292,32 @@ fn sphere_on_sphere_rolled_as_rigid_bodies() {
     let pair = ContactPair::sphere_sphere(rf, ro).unwrap();
     let a0 = [0.1, -0.2, 0.3, 0.8, -0.6];
     let (a, r, p) = roll(&pair, a0, VEL, 1.0, 400);
-    assert!((p.norm() - (ro + rf)).abs() < 1e-8, "centres {} apart", p.norm());
+    assert!(
+        (p.norm() - (ro + rf)).abs() < 1e-8,
+        "centres {} apart",
+        p.norm()
+    );
     let q = p * (ro / p.norm());
     let ao = pair.object.inverse(&q, (a[2], a[3])).unwrap();
-    let af = pair.finger.inverse(&(r.transpose() * (q - p)), (a[0], a[1])).unwrap();
+    let af = pair
+        .finger
+        .inverse(&(r.transpose() * (q - p)), (a[0], a[1]))
+        .unwrap();
     compare(&pair, &a, af, ao, &r, 1e-8);
 }
 
 #[test]
 fn ellipsoid_on_plane_rolled_as_rigid_bodies() {
     let (ea, eb, ec) = (2.0, 1.4, 1.0);
-    let pair = ContactPair::new(Surface::Ellipsoid { a: ea, b: eb, c: ec }, Surface::Plane).unwrap();
+    let pair = ContactPair::new(
+        Surface::Ellipsoid {
+            a: ea,
+            b: eb,
+            c: ec,
+        },
+        Surface::Plane,
+    )
+    .unwrap();
     let a0 = [0.2, 0.4, 0.0, 0.0, 0.7];
     let (a, r, p) = roll(&pair, a0, VEL, 1.0, 800);
     // Lowest point of the ellipsoid towards the plane: the support point in direction d.
@@ -244,4 +329,42 @@ fn ellipsoid_on_plane_rolled_as_rigid_bodies() {
     assert!(q.z.abs() < 1e-8, "ellipsoid left the plane: gap {}", q.z);
     let af = pair.finger.inverse(&xf, (a[0], a[1])).unwrap();
     compare(&pair, &a, af, (q.x, q.y), &r, 1e-7);
+}
+
+#[test]
+fn eq_5_3_printed_g4_g5_are_the_derived_brackets() {
+    // Eq 5.3's v_2 and v_3 fields as printed equal [g1,[g1,g2]] and [g2,[g1,g2]] of its g1, g2;
+    // only the print of [g1,g2] is off (third component r_f² for r_f r_o, checked above).
+    let (rf, ro) = (1.375, 4.25);
+    let sys = contact::rolling::sphere_sphere_system(rf, ro).unwrap();
+    let g4 = sys
+        .bracket_field(&lie::hall::Bracket::parse("[g1,[g1,g2]]").unwrap())
+        .unwrap();
+    let g5 = sys
+        .bracket_field(&lie::hall::Bracket::parse("[g2,[g1,g2]]").unwrap())
+        .unwrap();
+    for x in STATES {
+        let (uf, uo, psi) = (x[0], x[2], x[4]);
+        let (s, c) = psi.sin_cos();
+        let (secf, tanf, seco, tano) = (1.0 / uf.cos(), uf.tan(), 1.0 / uo.cos(), uo.tan());
+        let k2 = 1.0 / (ro + rf).powi(2);
+        let k3 = 1.0 / (ro + rf).powi(3);
+        let v2 = [
+            0.0,
+            0.0,
+            rf * (ro - rf) * c * k2,
+            rf * (rf - ro) * seco * s * k2,
+            -rf * (rf - ro) * s * tano * k2,
+        ];
+        let a = rf * rf - 2.0 * ro * ro * secf * secf;
+        let v3 = [
+            0.0,
+            ro.powi(3) * secf * (secf * secf + tanf * tanf) * k3,
+            rf * a * s * k3,
+            rf * c * a * seco * k3,
+            a * (ro * tanf - rf * c * tano) * k3,
+        ];
+        assert!(close(&eval(g4.as_ref(), &x), &v2, 1e-10), "g4 at {x:?}");
+        assert!(close(&eval(g5.as_ref(), &x), &v3, 1e-10), "g5 at {x:?}");
+    }
 }

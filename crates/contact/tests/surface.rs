@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! Surface geometry: §4.2's printed M, K, T; exact derivatives against finite differences;
 //! errors off the chart.
 

@@ -168,3 +168,32 @@ fn search_agrees_with_the_full_hull() {
         );
     }
 }
+
+#[test]
+fn epsilon_is_below_every_sampled_support() {
+    // The ball of radius ε lies in the hull, so every direction's support h(d) ≥ ε; and the
+    // smallest sampled support is not far above ε.
+    use contact::closure::primitive_wrenches;
+    let o = opts(0.5);
+    let cs = table_6_3(ContactModel::Pcwf);
+    let e = grasp_quality(&cs, &o).unwrap().epsilon;
+    let w = primitive_wrenches(&cs, &o).unwrap();
+    let mut s = 99u64;
+    let mut rnd = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut min_h = f64::INFINITY;
+    for _ in 0..20000 {
+        let d = nalgebra::Vector6::from_fn(|_, _| rnd()).normalize();
+        let h = w
+            .iter()
+            .map(|x| x.dot(&d))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(h >= e - 1e-6, "support {h} < ε {e}");
+        min_h = min_h.min(h);
+    }
+    assert!(min_h < 1.5 * e, "sampled min support {min_h}, ε {e}");
+}

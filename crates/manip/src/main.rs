@@ -26,6 +26,8 @@ enum Command {
     Lie(cmd::lie::Args),
     /// Forward kinematics: the tool pose of a robot at given joints.
     Fk(cmd::fk::Args),
+    /// Grasp analysis: rank of G, force closure and the ε quality.
+    Grasp(cmd::grasp::Args),
     /// Inverse kinematics: all joint solutions of a pose (analytic for the PUMA 560).
     Ik(cmd::ik::Args),
 }
@@ -36,6 +38,7 @@ fn main() {
         Command::Run(args) => cmd::run::run(&args),
         Command::Lie(args) => cmd::lie::run(&args),
         Command::Fk(args) => cmd::fk::run(&args),
+        Command::Grasp(args) => cmd::grasp::run(&args),
         Command::Ik(args) => cmd::ik::run(&args),
     };
     if let Err(e) = result {

@@ -1,6 +1,7 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(&Args)`.
 
 pub mod fk;
+pub mod grasp;
 pub mod ik;
 pub mod lie;
 pub mod run;

@@ -54,27 +54,45 @@ fn jog(i: usize, k: usize) -> f64 {
     (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
 }
 
-/// The hyperplane through `d` points in R^d: normal by cofactors (the generalised cross
-/// product), oriented away from `inside`.
+/// The hyperplane through `d` points in R^d, oriented away from `inside`: the edge vectors are
+/// orthonormalised (modified Gram–Schmidt, twice for stability) and the normal is the
+/// coordinate axis with the largest component left after projecting them out.
 fn plane(pts: &[&DVector<f64>], inside: &DVector<f64>) -> Option<(DVector<f64>, f64)> {
     let d = inside.len();
-    let m = DMatrix::from_fn(d - 1, d, |i, j| pts[i + 1][j] - pts[0][j]);
-    let mut n = DVector::zeros(d);
+    let mut basis: Vec<DVector<f64>> = Vec::with_capacity(d - 1);
+    for q in &pts[1..] {
+        let mut e = *q - pts[0];
+        let len0 = e.norm();
+        for _ in 0..2 {
+            for b in &basis {
+                let c = e.dot(b);
+                e.axpy(-c, b, 1.0);
+            }
+        }
+        let len = e.norm();
+        if !(len.is_finite() && len > 1e-300 && len > 1e-15 * len0) {
+            return None;
+        }
+        basis.push(e / len);
+    }
+    let mut best: Option<DVector<f64>> = None;
+    let mut best_len = 0.0;
     for k in 0..d {
-        let minor = m.clone().remove_column(k);
-        let det = if d == 1 { 1.0 } else { minor.determinant() };
-        n[k] = if k % 2 == 0 { det } else { -det };
+        let mut n = DVector::zeros(d);
+        n[k] = 1.0;
+        for _ in 0..2 {
+            for b in &basis {
+                let c = n.dot(b);
+                n.axpy(-c, b, 1.0);
+            }
+        }
+        let len = n.norm();
+        if len > best_len {
+            best_len = len;
+            best = Some(n);
+        }
     }
-    let len = n.norm();
-    let scale = m
-        .iter()
-        .map(|x| x.abs())
-        .fold(0.0, f64::max)
-        .powi(d as i32 - 1);
-    if !(len.is_finite() && len > 1e-300 * scale.max(1.0)) {
-        return None;
-    }
-    n /= len;
+    let mut n = best? / best_len;
     let mut o = -n.dot(pts[0]);
     if n.dot(inside) + o > 0.0 {
         n = -n;

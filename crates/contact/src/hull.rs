@@ -7,7 +7,7 @@
 //! about `joggle × (largest coordinate)` of the exact ones (docs/decisions/0501).
 
 use crate::error::{ContactError, Result};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use std::collections::HashMap;
 
 /// One facet: its vertex indices, outward unit normal n and offset o (n·x + o = 0 on the

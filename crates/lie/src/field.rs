@@ -20,6 +20,18 @@ pub trait VectorField {
     fn eval(&self, x: &[f64], out: &mut [f64]) -> Result<(), LieError>;
 }
 
+/// A field value that is not finite (x outside the field's chart, e.g. tan φ at φ = π/2
+/// overflowing, ln of a negative number) is an error, never an answer.
+fn finite(out: &[f64], x: &[f64]) -> Result<(), LieError> {
+    if out.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(LieError::Degenerate(format!(
+            "field value not finite at {x:?} (outside the chart of its expressions)"
+        )))
+    }
+}
+
 thread_local! {
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
@@ -90,7 +102,7 @@ impl Field {
     }
 
     /// Evaluate with an explicit scratch buffer (reused across calls; never reallocated once
-    /// large enough).
+    /// large enough). A non-finite value is an error ([`LieError::Degenerate`]).
     pub fn eval_with(
         &self,
         x: &[f64],
@@ -99,7 +111,7 @@ impl Field {
     ) -> Result<(), LieError> {
         self.check(x, out)?;
         self.tape.eval(x, out, scratch);
-        Ok(())
+        finite(out, x)
     }
 
     fn check(&self, x: &[f64], out: &[f64]) -> Result<(), LieError> {
@@ -205,7 +217,82 @@ impl VectorField for Field {
             Ok(mut s) => self.tape.eval(x, out, &mut s),
             Err(_) => self.tape.eval(x, out, &mut Vec::new()),
         });
-        Ok(())
+        finite(out, x)
+    }
+}
+
+/// Several fields compiled into one tape (common subexpressions shared across fields), e.g.
+/// the matrix B(x) = [B_1(x) … B_s(x)] of an extended system (Eq 3.5) evaluated in one pass.
+#[derive(Debug, Clone)]
+pub struct FieldSet {
+    dim: usize,
+    count: usize,
+    tape: Tape,
+}
+
+impl FieldSet {
+    /// Compile `fields` (all of the same dimension) together.
+    pub fn new(fields: &[&Field]) -> Result<FieldSet, LieError> {
+        let dim = fields.first().map_or(0, |f| f.dim());
+        let mut comps = Vec::with_capacity(dim * fields.len());
+        for f in fields {
+            if f.dim() != dim {
+                return Err(LieError::Dimension {
+                    what: "fields of a field set".into(),
+                    expected: dim,
+                    found: f.dim(),
+                });
+            }
+            comps.extend_from_slice(f.components());
+        }
+        let params = fields.first().map(|f| f.params.clone()).unwrap_or_default();
+        Ok(FieldSet {
+            dim,
+            count: fields.len(),
+            tape: Tape::compile(&comps, dim, &params),
+        })
+    }
+
+    /// State dimension n.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Number of fields k.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// Evaluate all fields at `x` into `out` (length n·k, column-major: field j occupies
+    /// `out[j*n..(j+1)*n]`, which is nalgebra's `DMatrix` layout for an n×k matrix).
+    pub fn eval_with(
+        &self,
+        x: &[f64],
+        out: &mut [f64],
+        scratch: &mut Vec<f64>,
+    ) -> Result<(), LieError> {
+        if x.len() != self.dim || out.len() != self.dim * self.count {
+            return Err(LieError::Dimension {
+                what: "field set evaluation (point, n·k output)".into(),
+                expected: if x.len() != self.dim {
+                    self.dim
+                } else {
+                    self.dim * self.count
+                },
+                found: if x.len() != self.dim {
+                    x.len()
+                } else {
+                    out.len()
+                },
+            });
+        }
+        self.tape.eval(x, out, scratch);
+        finite(out, x)
     }
 }
 

@@ -5,6 +5,10 @@
 
 mod cmd;
 mod error;
+mod figure;
+mod plot;
+mod report;
+mod suite;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
@@ -30,6 +34,8 @@ enum Command {
     Grasp(cmd::grasp::Args),
     /// Inverse kinematics: all joint solutions of a pose (analytic for the PUMA 560).
     Ik(cmd::ik::Args),
+    /// Evaluate a fuzzy controller (slip-ball, slip-cube or an .fll file).
+    Fuzzy(cmd::fuzzy::Args),
 }
 
 fn main() {
@@ -40,6 +46,7 @@ fn main() {
         Command::Fk(args) => cmd::fk::run(&args),
         Command::Grasp(args) => cmd::grasp::run(&args),
         Command::Ik(args) => cmd::ik::run(&args),
+        Command::Fuzzy(args) => cmd::fuzzy::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

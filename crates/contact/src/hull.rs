@@ -114,9 +114,14 @@ impl Builder {
     /// affine span so far).
     fn new(points: &[DVector<f64>], joggle: f64) -> Result<Self> {
         let d = points.first().map(|p| p.len()).unwrap_or(0);
-        if d < 2 || points.iter().any(|p| p.len() != d) || points.len() < d + 1 {
+        if d < 2
+            || d > 9
+            || points.iter().any(|p| p.len() != d)
+            || points.len() < d + 1
+            || points.len() >= 1 << 16
+        {
             return Err(ContactError::Hull(format!(
-                "need at least d + 1 points of one dimension d ≥ 2; got {} points of dimension {d}",
+                "need d + 1 to 65535 points of one dimension 2 ≤ d ≤ 9; got {} points of dimension {d}",
                 points.len()
             )));
         }
@@ -204,26 +209,34 @@ impl Builder {
         if visible.is_empty() {
             return;
         }
-        // Horizon ridges: (d−1)-subsets of visible facets that occur in exactly one of them.
-        let mut ridges: HashMap<Vec<usize>, usize> = HashMap::new();
+        // Horizon ridges: (d−1)-subsets of visible facets that occur in exactly one of them,
+        // keyed by their sorted vertex indices packed 16 bits each (d ≤ 9, < 65536 points).
+        let mut ridges: HashMap<u128, (usize, usize)> = HashMap::new();
         for &f in &visible {
             let v = &self.facets[f].vertices;
             for skip in 0..v.len() {
-                let r: Vec<usize> = v
+                let key = v
                     .iter()
                     .enumerate()
                     .filter(|(k, _)| *k != skip)
-                    .map(|(_, &x)| x)
-                    .collect();
-                *ridges.entry(r).or_insert(0) += 1;
+                    .fold(0u128, |acc, (_, &x)| (acc << 16) | x as u128);
+                let e = ridges.entry(key).or_insert((0, f * 64 + skip));
+                e.0 += 1;
             }
         }
         let mut new_facets = Vec::new();
-        for (r, count) in ridges {
+        for (_, (count, at)) in ridges {
             if count != 1 {
                 continue;
             }
-            let mut verts = r;
+            let (f, skip) = (at / 64, at % 64);
+            let mut verts: Vec<usize> = self.facets[f]
+                .vertices
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| *k != skip)
+                .map(|(_, &x)| x)
+                .collect();
             verts.push(i);
             let refs: Vec<&DVector<f64>> = verts.iter().map(|&k| &self.pts[k]).collect();
             if let Some((normal, offset)) = plane(&refs, &self.interior) {

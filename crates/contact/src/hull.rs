@@ -114,8 +114,7 @@ impl Builder {
     /// affine span so far).
     fn new(points: &[DVector<f64>], joggle: f64) -> Result<Self> {
         let d = points.first().map(|p| p.len()).unwrap_or(0);
-        if d < 2
-            || d > 9
+        if !(2..=9).contains(&d)
             || points.iter().any(|p| p.len() != d)
             || points.len() < d + 1
             || points.len() >= 1 << 16

@@ -2,6 +2,7 @@
 
 pub mod fk;
 pub mod fuzzy;
+pub mod grasp;
 pub mod ik;
 pub mod lie;
 pub mod run;

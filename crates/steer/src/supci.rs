@@ -222,7 +222,14 @@ struct HallOde<'a, S: SteerSystem + ?Sized> {
 impl<S: SteerSystem + ?Sized> ode_solvers::System<f64, ode_solvers::DVector<f64>>
     for HallOde<'_, S>
 {
-    fn system(&self, t: f64, h: &ode_solvers::DVector<f64>, dh: &mut ode_solvers::DVector<f64>) {
+    fn system(&self, _t: f64, y: &ode_solvers::DVector<f64>, dy: &mut ode_solvers::DVector<f64>) {
+        // Autonomous form: the last component is the nominal time (ode_solvers 0.6.2 evaluates
+        // Dop853's 12th stage at x instead of x + h, wrong for a time-dependent right side;
+        // docs/decisions/0400-ode-solver.md).
+        let s = y.len() - 1;
+        let t = y[s];
+        dy[s] = 1.0;
+        let h = &y.as_slice()[..s];
         let x: Vec<f64> = self
             .p0
             .iter()
@@ -244,10 +251,10 @@ impl<S: SteerSystem + ?Sized> ode_solvers::System<f64, ode_solvers::DVector<f64>
                 for (k, &j) in self.map.iter().enumerate() {
                     v[j] = vs[k];
                 }
-                flow.hdot(h.as_slice(), &v, dh.as_mut_slice());
+                flow.hdot(h, &v, &mut dy.as_mut_slice()[..s]);
             }
             Err(e) => {
-                dh.iter_mut().for_each(|d| *d = 0.0);
+                dy.iter_mut().for_each(|d| *d = 0.0);
                 let mut slot = self.err.borrow_mut();
                 if slot.is_none() {
                     *slot = Some(e);
@@ -306,12 +313,14 @@ pub fn backward_coordinates<S: SteerSystem + ?Sized>(
             threshold,
             seg_t0: seg as f64,
         };
+        let mut y0 = ode_solvers::DVector::<f64>::zeros(s + 1);
+        y0.as_mut_slice()[..s].copy_from_slice(h.as_slice());
         let mut solver = Dop853::from_param(
             ode,
             0.0,
             1.0,
             1.0,
-            h.clone(),
+            y0,
             rtol,
             rtol,
             0.9,
@@ -330,10 +339,10 @@ pub fn backward_coordinates<S: SteerSystem + ?Sized>(
         }
         res.map_err(|e| SteerError::Integration(format!("P. Hall coordinates: {e}")))?;
         let (_, ys) = solver.results().get();
-        h = ys
+        let last = ys
             .last()
-            .cloned()
             .ok_or_else(|| SteerError::Integration("no output".into()))?;
+        h.as_mut_slice().copy_from_slice(&last.as_slice()[..s]);
     }
     // also check the end point of the nominal
     if let Some(last) = path.last() {

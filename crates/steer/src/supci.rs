@@ -294,6 +294,20 @@ pub fn backward_coordinates<S: SteerSystem + ?Sized>(
             })
         })
         .collect::<Result<_, _>>()?;
+    // B(γ) must be regular along the whole nominal: check 33 points a segment first, so a
+    // singular point is named instead of surfacing as an integrator failure.
+    let zero = vec![0.0; sys.dim()];
+    for (seg, w) in path.windows(2).enumerate() {
+        for k in 0..=32 {
+            let f = k as f64 / 32.0;
+            let x: Vec<f64> = w[0]
+                .iter()
+                .zip(&w[1])
+                .map(|(a, b)| a + f * (b - a))
+                .collect();
+            fictitious_inputs(sys, basis, &x, &zero, seg as f64 + f, threshold)?;
+        }
+    }
     let mut h = ode_solvers::DVector::<f64>::zeros(s);
     let flow = RefCell::new(HallFlow::new(alg.clone()));
     let err: RefCell<Option<SteerError>> = RefCell::new(None);
@@ -343,11 +357,6 @@ pub fn backward_coordinates<S: SteerSystem + ?Sized>(
             .last()
             .ok_or_else(|| SteerError::Integration("no output".into()))?;
         h.as_mut_slice().copy_from_slice(&last.as_slice()[..s]);
-    }
-    // also check the end point of the nominal
-    if let Some(last) = path.last() {
-        let zero = vec![0.0; sys.dim()];
-        let _ = fictitious_inputs(sys, basis, last, &zero, (path.len() - 1) as f64, threshold)?;
     }
     Ok(h.iter().cloned().collect())
 }

@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! SUPCI against the dissertation (§4.1 car, §4.2 sphere on a plane) and the theory
 //! (exact one-pass landing for nilpotent systems), plus the error paths.
 

@@ -24,12 +24,15 @@ struct Cli {
 enum Command {
     /// Run the default suite and write the report (the README's main command).
     Run(cmd::run::Args),
+    /// Steer a driftless system between two states with SUPCI (§3.3, §4.1.7).
+    Steer(cmd::steer::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),
+        Command::Steer(args) => cmd::steer::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

@@ -449,6 +449,7 @@ pub fn plan_pass<S: SteerSystem + ?Sized>(
 
 /// Why the iterative method stopped.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub enum StopReason {
     /// The distance to the goal fell below the tolerance.
     Converged,

@@ -1,6 +1,7 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(&Args)`.
 
 pub mod run;
+pub mod steer;
 
 use crate::error::CliError;
 

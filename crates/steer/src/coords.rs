@@ -75,22 +75,65 @@ pub fn forward_to_backward(alg: &FreeAlgebra, ht: &[f64]) -> Vec<f64> {
 /// Differentiating S = e^{h_s B_s} ··· e^{h_1 B_1} gives
 /// S⁻¹ Ṡ = Σ_j ḣ_j Ad_{e^{−h_1 B_1}} ··· Ad_{e^{−h_{j−1} B_{j−1}}} B_j; equating with
 /// Σ_i v_i B_i (Eq 3.7) gives M(h) ḣ = v with column j of M the Hall coordinates of that
-/// conjugate. M is unit lower triangular in the length-graded order (the conjugate differs
-/// from B_j only by longer brackets), so Q(h) = M(h)⁻¹ is found by forward substitution.
+/// conjugate. With ad_i the (nilpotent) matrix of [B_i, ·] in Hall coordinates — the free
+/// nilpotent structure constants, computed once — Ad_{e^{−h B_i}} = exp(−h ad_i), a finite
+/// sum. M is unit lower triangular in the length-graded order (the conjugate differs from B_j
+/// only by longer brackets), so Q(h) = M(h)⁻¹ v is found by forward substitution.
 #[derive(Debug, Clone)]
 pub struct HallFlow {
     alg: FreeAlgebra,
+    /// ad_i, row-major s × s each: (ad_i)[r][c] = coefficient of B_r in [B_i, B_c].
+    ad: Vec<Vec<f64>>,
     /// M(h), column-major s × s.
     m: Vec<f64>,
+    /// Scratch: the running product and one exponential.
+    prod: Vec<f64>,
+    e: Vec<f64>,
+    t1: Vec<f64>,
+    t2: Vec<f64>,
+}
+
+/// out = ab for row-major s × s matrices, skipping zeros (the ad matrices are sparse).
+fn matmul(s: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
+    out.iter_mut().for_each(|v| *v = 0.0);
+    for r in 0..s {
+        for k in 0..s {
+            let x = a[r * s + k];
+            if x == 0.0 {
+                continue;
+            }
+            let (row, brow) = (&mut out[r * s..(r + 1) * s], &b[k * s..(k + 1) * s]);
+            for (o, y) in row.iter_mut().zip(brow) {
+                *o += x * y;
+            }
+        }
+    }
 }
 
 impl HallFlow {
-    /// For the given algebra.
+    /// For the given algebra (computes its structure constants).
     pub fn new(alg: FreeAlgebra) -> Self {
         let s = alg.basis().len();
+        let mut ad = Vec::with_capacity(s);
+        for i in 0..s {
+            let mut a = vec![0.0; s * s];
+            for c in 0..s {
+                let br = alg.commutator(alg.hall_element(i), alg.hall_element(c));
+                let coef = alg.hall_coords(&br);
+                for r in 0..s {
+                    a[r * s + c] = coef[r];
+                }
+            }
+            ad.push(a);
+        }
         HallFlow {
             alg,
+            ad,
             m: vec![0.0; s * s],
+            prod: vec![0.0; s * s],
+            e: vec![0.0; s * s],
+            t1: vec![0.0; s * s],
+            t2: vec![0.0; s * s],
         }
     }
 
@@ -99,28 +142,47 @@ impl HallFlow {
         &self.alg
     }
 
+    /// exp(c · ad_i) into self.e (nilpotent: the series stops at the algebra's step).
+    fn exp_ad(&mut self, i: usize, c: f64) {
+        let s = self.alg.basis().len();
+        let k = self.alg.step();
+        self.e.iter_mut().for_each(|v| *v = 0.0);
+        for d in 0..s {
+            self.e[d * s + d] = 1.0;
+        }
+        // term = (c ad)^n / n!
+        self.t1.copy_from_slice(&self.ad[i]);
+        self.t1.iter_mut().for_each(|v| *v *= c);
+        for n in 1..k {
+            for (e, t) in self.e.iter_mut().zip(&self.t1) {
+                *e += t;
+            }
+            if n + 1 < k {
+                matmul(s, &self.t1, &self.ad[i], &mut self.t2);
+                let f = c / (n + 1) as f64;
+                for (a, b) in self.t1.iter_mut().zip(&self.t2) {
+                    *a = b * f;
+                }
+            }
+        }
+    }
+
     /// Fill M(h) (column-major) and return it.
     pub fn m_matrix(&mut self, h: &[f64]) -> &[f64] {
         let s = self.alg.basis().len();
-        let alg = &self.alg;
-        // e^{−h_i B_i} and e^{h_i B_i}
-        let neg: Vec<Vec<f64>> = (0..s).map(|i| alg.exp_hall(i, -h[i])).collect();
-        let pos: Vec<Vec<f64>> = (0..s).map(|i| alg.exp_hall(i, h[i])).collect();
-        let mut tmp = alg.zero();
-        let mut tmp2 = alg.zero();
+        self.prod.iter_mut().for_each(|v| *v = 0.0);
+        for d in 0..s {
+            self.prod[d * s + d] = 1.0;
+        }
         for j in 0..s {
-            let mut x = alg.hall_element(j).to_vec();
-            for i in (0..j).rev() {
-                if h[i] == 0.0 {
-                    continue;
-                }
-                alg.mul_into(&neg[i], &x, &mut tmp);
-                alg.mul_into(&tmp, &pos[i], &mut tmp2);
-                std::mem::swap(&mut x, &mut tmp2);
+            // column j = (E_0 ··· E_{j−1}) e_j
+            for r in 0..s {
+                self.m[j * s + r] = self.prod[r * s + j];
             }
-            let c = alg.hall_coords(&x);
-            for (r, cr) in c.iter().enumerate() {
-                self.m[j * s + r] = *cr;
+            if h[j] != 0.0 && j + 1 < s {
+                self.exp_ad(j, -h[j]);
+                matmul(s, &self.prod, &self.e, &mut self.t2);
+                self.prod.copy_from_slice(&self.t2);
             }
         }
         &self.m

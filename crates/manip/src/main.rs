@@ -24,6 +24,8 @@ struct Cli {
 enum Command {
     /// Run the default suite and write the report (the README's main command).
     Run(cmd::run::Args),
+    /// Lie brackets of a system: P. Hall basis, values, involutive closure, rank condition.
+    Lie(cmd::lie::Args),
     /// Steer a driftless system between two states with SUPCI (§3.3, §4.1.7).
     Steer(cmd::steer::Args),
 }
@@ -32,6 +34,7 @@ fn main() {
     let cli = Cli::parse();
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),
+        Command::Lie(args) => cmd::lie::run(&args),
         Command::Steer(args) => cmd::steer::run(&args),
     };
     if let Err(e) = result {

@@ -14,6 +14,7 @@ pub mod error;
 pub mod examples;
 pub mod exec;
 pub mod free;
+pub mod lie_system;
 pub mod local;
 mod models_gen;
 pub mod rrt;

@@ -13,7 +13,8 @@ use steer::SteerError;
 /// Arguments of `manip steer`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Built-in system: car, sphere-plane, sphere-sphere, brockett, chainedN.
+    /// Built-in system (car, sphere-plane, sphere-sphere, brockett, chainedN, unicycle) or a
+    /// TOML system file.
     #[arg(long)]
     pub system: String,
     /// Start state, comma-separated.
@@ -54,14 +55,18 @@ fn steer_err(e: SteerError) -> CliError {
 
 /// Run `manip steer`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    if Path::new(&args.system).is_file() {
-        return Err(CliError::input(format!(
-            "--system {}: system files are not supported by `steer` yet (built-ins: car, \
-             sphere-plane, sphere-sphere, brockett, chainedN)",
-            args.system
-        )));
-    }
-    let sys = steer::builtin(&args.system).map_err(steer_err)?;
+    // steer's built-ins (with their charts; the car with l = 0.6), else any `lie` system:
+    // a built-in of `lie` (unicycle, …) or a TOML system file.
+    let sys: Box<dyn steer::SteerSystem + Send + Sync> = if Path::new(&args.system).is_file() {
+        Box::new(steer::lie_system::LieSystem::load(&args.system).map_err(steer_err)?)
+    } else {
+        match steer::builtin(&args.system) {
+            Ok(s) => s,
+            Err(_) => {
+                Box::new(steer::lie_system::LieSystem::load(&args.system).map_err(steer_err)?)
+            }
+        }
+    };
     let from = parse_list("--from", &args.from)?;
     let to = parse_list("--to", &args.to)?;
     let strategy = match args.strategy.as_str() {
@@ -83,7 +88,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
     let report = steer(sys.as_ref(), &from, &to, &opts).map_err(steer_err)?;
     if let Some(path) = &args.plot {
-        write_plot(&report, path, args.system == "car")?;
+        write_plot(
+            &report,
+            path,
+            report.system == "car" && report.from.len() == 4,
+        )?;
     }
     let inputs: Vec<_> = report
         .inputs()

@@ -101,8 +101,9 @@ impl HallBasis {
             .collect();
         for len in 2..=k {
             let snapshot = elements.clone();
-            for (j, ej) in snapshot.iter().enumerate() {
-                for (i, ei) in snapshot.iter().enumerate() {
+            // within a length: by left factor, then right factor (the `lie` crate's order)
+            for (i, ei) in snapshot.iter().enumerate() {
+                for (j, ej) in snapshot.iter().enumerate() {
                     if ei.length + ej.length != len || i >= j {
                         continue;
                     }

@@ -271,3 +271,87 @@ fn model_brackets_match_finite_differences() {
         }
     }
 }
+
+/// Three inputs: the free nilpotent system of step 2 on 3 generators (6 states, brackets
+/// [g_i, g_j] = e_{y_ij}); any m works and one pass is exact.
+#[test]
+fn three_inputs_free_step_two() {
+    let n = 6;
+    // states x1, x2, x3, y12, y13, y23; g_i = e_i + ½ Σ_j (±x_j) e_{y_ij}
+    let y = |i: usize, j: usize| match (i.min(j), i.max(j)) {
+        (0, 1) => 3,
+        (0, 2) => 4,
+        _ => 5,
+    };
+    let fields: Vec<(Vec<f64>, Vec<f64>)> = (0..3)
+        .map(|i| {
+            let mut a = vec![0.0; n];
+            a[i] = 1.0;
+            let mut am = vec![0.0; n * n];
+            for j in 0..3 {
+                if j != i {
+                    let s = if i < j { -0.5 } else { 0.5 };
+                    am[y(i, j) * n + j] = s;
+                }
+            }
+            (a, am)
+        })
+        .collect();
+    let sys = AffineSystem::new("free3", n, fields);
+    let opts = SteerOptions {
+        max_iter: 1,
+        tol: 1e-9,
+        ..Default::default()
+    };
+    let r = steer(
+        &sys,
+        &[0.1, -0.2, 0.3, 0.0, 0.1, -0.1],
+        &[-0.4, 0.5, 0.2, 0.3, -0.2, 0.4],
+        &opts,
+    )
+    .unwrap();
+    assert_eq!(
+        r.passes[0].plan.closure,
+        ["g1", "g2", "g3", "[g1,g2]", "[g1,g3]", "[g2,g3]"]
+    );
+    assert!(r.error < 1e-8, "{}", r.error);
+}
+
+/// User trajectories: waypoints and samples give other coordinates than the line but, for a
+/// nilpotent system, still land exactly; the same polyline as waypoints or samples agrees.
+#[test]
+fn nominal_waypoints_and_samples() {
+    let sys = builtin("chained4").unwrap();
+    let (a, b) = ([0.0; 4], [0.4, 0.2, -0.3, 0.5]);
+    let w = vec![vec![0.3, -0.4, 0.2, 0.1], vec![0.6, 0.5, 0.0, 0.3]];
+    let base = SteerOptions {
+        max_iter: 1,
+        tol: 1e-9,
+        ..Default::default()
+    };
+    let line = steer(sys.as_ref(), &a, &b, &base).unwrap();
+    let wp = SteerOptions {
+        nominal: Nominal::Waypoints(w.clone()),
+        ..base.clone()
+    };
+    let rw = steer(sys.as_ref(), &a, &b, &wp).unwrap();
+    let mut samples = vec![a.to_vec()];
+    samples.extend(w.iter().cloned());
+    samples.push(b.to_vec());
+    let sp = SteerOptions {
+        nominal: Nominal::Samples(samples),
+        ..base.clone()
+    };
+    let rs = steer(sys.as_ref(), &a, &b, &sp).unwrap();
+    assert!(line.error < 1e-8 && rw.error < 1e-8 && rs.error < 1e-8);
+    let (hl, hw, hs) = (
+        &line.passes[0].plan.h_backward,
+        &rw.passes[0].plan.h_backward,
+        &rs.passes[0].plan.h_backward,
+    );
+    assert!(
+        hl.iter().zip(hw).any(|(x, y)| (x - y).abs() > 1e-3),
+        "{hl:?} {hw:?}"
+    );
+    assert!(hw.iter().zip(hs).all(|(x, y)| (x - y).abs() < 1e-12));
+}

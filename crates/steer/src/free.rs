@@ -85,10 +85,17 @@ pub struct HallBasis {
 impl HallBasis {
     /// Build the basis. `m ≥ 1`, `k ≥ 1`.
     pub fn new(m: usize, k: usize) -> Result<Self, SteerError> {
-        if m == 0 || k == 0 || k > 8 || m > 8 {
+        if m == 0 || k == 0 || k > 12 || m > 8 {
             return Err(invalid(
                 format!("Hall basis with m = {m} generators, length {k}"),
-                "1 ≤ m ≤ 8 and 1 ≤ k ≤ 8",
+                "1 ≤ m ≤ 8 and 1 ≤ k ≤ 12",
+            ));
+        }
+        let words: usize = (0..=k).map(|l| m.pow(l as u32)).sum();
+        if words > 1 << 16 {
+            return Err(invalid(
+                format!("free algebra with m = {m}, length {k}: {words} tensor words"),
+                "at most 65536 words (e.g. m = 2 up to length 15, m = 3 up to length 10)",
             ));
         }
         let mut elements: Vec<HallElement> = (0..m)

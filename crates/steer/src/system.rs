@@ -71,13 +71,31 @@ pub struct AffineSystem {
 }
 
 impl AffineSystem {
-    /// From the constant parts and the matrices (row-major n × n).
-    pub fn new(name: &str, n: usize, fields: Vec<(Vec<f64>, Vec<f64>)>) -> Self {
-        AffineSystem {
+    /// From the constant parts (length n) and the matrices (row-major n × n). Errors on
+    /// wrong sizes, non-finite entries or no fields.
+    pub fn new(
+        name: &str,
+        n: usize,
+        fields: Vec<(Vec<f64>, Vec<f64>)>,
+    ) -> Result<Self, SteerError> {
+        let bad = fields.iter().position(|(a, am)| {
+            a.len() != n || am.len() != n * n || a.iter().chain(am.iter()).any(|v| !v.is_finite())
+        });
+        if n == 0 || fields.is_empty() || bad.is_some() {
+            return Err(crate::error::invalid(
+                format!(
+                    "affine system '{name}' with n = {n}, {} fields (field {:?} malformed)",
+                    fields.len(),
+                    bad.map(|i| i + 1)
+                ),
+                "n ≥ 1, at least one field, each a (length n, n × n) pair of finite numbers",
+            ));
+        }
+        Ok(AffineSystem {
             name: name.to_string(),
             n,
             fields,
-        }
+        })
     }
 
     /// Brockett's nonholonomic integrator ẋ1 = u1, ẋ2 = u2, ẋ3 = x1 u2 − x2 u1 (nilpotent,
@@ -88,11 +106,11 @@ impl AffineSystem {
         a1[2 * 3 + 1] = -1.0;
         let mut a2 = vec![0.0; 9];
         a2[2 * 3] = 1.0;
-        AffineSystem::new(
-            "brockett",
+        AffineSystem {
+            name: "brockett".into(),
             n,
-            vec![(vec![1.0, 0.0, 0.0], a1), (vec![0.0, 1.0, 0.0], a2)],
-        )
+            fields: vec![(vec![1.0, 0.0, 0.0], a1), (vec![0.0, 1.0, 0.0], a2)],
+        }
     }
 
     /// The chained form of n states, ẋ1 = u1, ẋ2 = u2, ẋ_i = x_{i−1} u1 (i ≥ 3) ([MS93]);
@@ -112,11 +130,11 @@ impl AffineSystem {
         c1[0] = 1.0;
         let mut c2 = vec![0.0; n];
         c2[1] = 1.0;
-        Ok(AffineSystem::new(
+        AffineSystem::new(
             &format!("chained{n}"),
             n,
             vec![(c1, a1), (c2, vec![0.0; n * n])],
-        ))
+        )
     }
 
     fn affine_bracket(&self, b: &Bracket) -> Result<(Vec<f64>, Vec<f64>), SteerError> {

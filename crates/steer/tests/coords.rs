@@ -25,6 +25,7 @@ fn hall_basis_order_and_witt_counts() {
         vec![3, 3, 8, 18]
     );
     assert!(HallBasis::new(0, 3).is_err());
+    assert!(HallBasis::new(8, 12).is_err()); // too big: an error, not an allocation failure
 }
 
 proptest! {

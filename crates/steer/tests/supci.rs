@@ -195,7 +195,8 @@ fn not_controllable_is_an_error() {
             (vec![1.0, 0.0, 0.0], vec![0.0; 9]),
             (vec![0.0, 1.0, 0.0], vec![0.0; 9]),
         ],
-    );
+    )
+    .unwrap();
     let e = steer(&sys, &[0.0; 3], &[0.0, 0.0, 1.0], &SteerOptions::default()).unwrap_err();
     match e {
         SteerError::NotControllable { rank, dim, .. } => assert_eq!((rank, dim), (2, 3)),
@@ -206,7 +207,7 @@ fn not_controllable_is_an_error() {
 #[test]
 fn singular_basis_names_the_point() {
     // ẋ = x u: B(x) = x is singular at 0, which the nominal 1 → −1 crosses at t = ½
-    let sys = AffineSystem::new("scalar", 1, vec![(vec![0.0], vec![1.0])]);
+    let sys = AffineSystem::new("scalar", 1, vec![(vec![0.0], vec![1.0])]).unwrap();
     let e = plan_pass(&sys, &[vec![1.0], vec![-1.0]], &SteerOptions::default()).unwrap_err();
     match e {
         SteerError::SingularBasis { at, time, .. } => {
@@ -297,7 +298,8 @@ fn three_inputs_free_step_two() {
             (a, am)
         })
         .collect();
-    let sys = AffineSystem::new("free3", n, fields);
+    let sys = AffineSystem::new("free3", n, fields).unwrap();
+    assert!(AffineSystem::new("bad", 2, vec![(vec![1.0], vec![0.0; 4])]).is_err());
     let opts = SteerOptions {
         max_iter: 1,
         tol: 1e-9,

@@ -6,7 +6,9 @@
 mod cmd;
 mod error;
 mod figure;
+mod plot;
 mod report;
+mod suite;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
@@ -26,6 +28,12 @@ enum Command {
     Run(cmd::run::Args),
     /// Lie brackets of a system: P. Hall basis, values, involutive closure, rank condition.
     Lie(cmd::lie::Args),
+    /// Forward kinematics: the tool pose of a robot at given joints.
+    Fk(cmd::fk::Args),
+    /// Inverse kinematics: all joint solutions of a pose (analytic for the PUMA 560).
+    Ik(cmd::ik::Args),
+    /// Evaluate a fuzzy controller (slip-ball, slip-cube or an .fll file).
+    Fuzzy(cmd::fuzzy::Args),
     /// Steer a driftless system between two states with SUPCI (§3.3, §4.1.7).
     Steer(cmd::steer::Args),
 }
@@ -35,6 +43,9 @@ fn main() {
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),
         Command::Lie(args) => cmd::lie::run(&args),
+        Command::Fk(args) => cmd::fk::run(&args),
+        Command::Ik(args) => cmd::ik::run(&args),
+        Command::Fuzzy(args) => cmd::fuzzy::run(&args),
         Command::Steer(args) => cmd::steer::run(&args),
     };
     if let Err(e) = result {

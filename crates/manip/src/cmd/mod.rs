@@ -1,5 +1,8 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(&Args)`.
 
+pub mod fk;
+pub mod fuzzy;
+pub mod ik;
 pub mod lie;
 pub mod run;
 pub mod steer;

@@ -32,15 +32,12 @@ type Step = (&'static str, fn(&SuiteOptions) -> Result<Section, CliError>);
 
 /// The default suite, in report order.
 fn suite() -> Vec<Step> {
+    use crate::suite::{fuzzy, kinematics, steering};
     vec![
-        (
-            "PUMA circle (Fig 5.23)",
-            crate::suite::kinematics::puma_circle,
-        ),
-        (
-            "fuzzy controller (Fig 5.8)",
-            crate::suite::fuzzy::slip_controllers,
-        ),
+        ("car paths (Figs 4.4-4.6)", steering::car_paths),
+        ("sphere on a plane (Figs 4.8-4.10)", steering::sphere_plane),
+        ("fuzzy controller (Fig 5.8)", fuzzy::slip_controllers),
+        ("PUMA circle (Fig 5.23)", kinematics::puma_circle),
     ]
 }
 

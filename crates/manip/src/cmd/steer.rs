@@ -180,6 +180,13 @@ fn car_outline(x: &[f64], l: f64) -> (Polyline, Polyline) {
 /// Draw the path in the plane of the first two states; for the car, its outline at intervals
 /// and at start and goal. Written atomically (temp file + rename).
 pub fn write_plot(report: &SteerReport, path: &Path, car: bool) -> Result<(), CliError> {
+    let svg = plot_svg(report, car, None)?;
+    crate::plot::write_atomic(path, &svg)
+        .map_err(|e| CliError::internal(format!("writing {}: {e}", path.display())))
+}
+
+/// The SVG of [`write_plot`], with an optional title (Figs 4.4–4.6 style).
+pub fn plot_svg(report: &SteerReport, car: bool, title: Option<&str>) -> Result<String, CliError> {
     let mut series = Vec::new();
     for (i, p) in report.passes.iter().enumerate() {
         let pts: Vec<(f64, f64)> = p
@@ -213,23 +220,20 @@ pub fn write_plot(report: &SteerReport, path: &Path, car: bool) -> Result<(), Cl
             series.push(Series::outline(wheel, 6 + j));
         }
     }
+    let summary = format!(
+        "{} pass(es), error {:.2e}",
+        report.passes.len(),
+        report.error
+    );
     let plot = Plot {
-        title: format!(
-            "SUPCI, {}: {} pass(es), error {:.2e}",
-            report.system,
-            report.passes.len(),
-            report.error
-        ),
+        title: match title {
+            Some(t) => format!("{t}: {summary}"),
+            None => format!("SUPCI, {}: {summary}", report.system),
+        },
         x_label: "x".into(),
         y_label: "y".into(),
         series,
         equal_aspect: true,
     };
-    let svg = render(&plot)?;
-    let tmp = path.with_extension("svg.tmp");
-    std::fs::write(&tmp, svg)
-        .map_err(|e| CliError::internal(format!("writing {}: {e}", tmp.display())))?;
-    std::fs::rename(&tmp, path)
-        .map_err(|e| CliError::internal(format!("renaming to {}: {e}", path.display())))?;
-    Ok(())
+    render(&plot)
 }

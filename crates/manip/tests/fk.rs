@@ -1,14 +1,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! `manip fk` against the DESIGN.md contract, using the built binary.
 
-use std::process::Command;
-
-fn manip(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_manip"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::manip;
 
 fn urdf() -> String {
     format!("{}/../screw/data/puma560.urdf", env!("CARGO_MANIFEST_DIR"))

@@ -1,14 +1,8 @@
 //! `manip fuzzy`: the JSON contract, exit codes, and the surface SVG.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::process::Command;
-
-fn manip(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_manip"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::manip;
 
 #[test]
 fn json_outputs_and_fired_rules() {

@@ -1,14 +1,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! `manip grasp` against the DESIGN.md contract, using the built binary.
 
-use std::process::Command;
-
-fn manip(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_manip"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::manip;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let o = manip(args);

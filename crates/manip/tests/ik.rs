@@ -2,14 +2,8 @@
 //! `manip ik` against the DESIGN.md contract, using the built binary: solutions reproduce the
 //! pose, `chosen` follows `--near`, unreachable and non-rigid poses exit 2 with a message.
 
-use std::process::Command;
-
-fn manip(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_manip"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::manip;
 
 fn fk(robot: &str, tool: &str, q: &[f64]) -> Vec<f64> {
     let qs = q

@@ -1,14 +1,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 //! `manip lie`: the JSON contract (DESIGN.md) and exit code 2 on bad input.
 
-use std::process::Command;
-
-fn manip(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_manip"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::manip;
 
 #[test]
 fn car_json_contract() {

@@ -1,6 +1,6 @@
-//! Test-only helpers shared by tests/report.rs and tests/report_browser.rs: synthetic replays are built here — never
-//! in the product.
-#![allow(dead_code)]
+//! Test-only helpers shared by the CLI tests: `manip` runs the built binary, and synthetic
+//! replays are built here — never in the product.
+#![allow(dead_code, clippy::unwrap_used)]
 
 use manip::replay::{Fingertip, Frame, Object, ObjectKind, Replay};
 use std::path::PathBuf;
@@ -155,4 +155,12 @@ pub fn cube_corners(o: &Object) -> [[f64; 3]; 8] {
         }
     }
     out
+}
+
+/// Run the built `manip` binary with `args` and collect its output.
+pub fn manip(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_manip"))
+        .args(args)
+        .output()
+        .unwrap()
 }

@@ -15,13 +15,17 @@ fn iso(t: [f64; 3], r: [f64; 3]) -> Isometry3<f64> {
     Isometry3::new(Vector3::from(t), Vector3::from(r))
 }
 
+/// A random, strictly diagonally dominant (so well-conditioned) 6×6 finger Jacobian: the
+/// off-diagonal row sums stay below 2.5 < 4 (Gershgorin). Regression (issue 5, found in a fresh
+/// clone): with a diagonal of 2 a seed could draw a nearly singular Jacobian, and the SVD's rank
+/// cut then left a 2e-5 residual.
 fn jac(seed: u64) -> Matrix6<f64> {
     let mut s = seed;
     Matrix6::from_fn(|i, j| {
         s = s
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
-        ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5 + if i == j { 2.0 } else { 0.0 }
+        ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5 + if i == j { 4.0 } else { 0.0 }
     })
 }
 

@@ -21,6 +21,8 @@ fn car_json_contract_and_plot() {
         "0,0,0,0",
         "--to",
         "1,1,0,0",
+        "--param",
+        "l=0.6",
         "--json",
         "--plot",
         svg.to_str().unwrap(),
@@ -58,6 +60,8 @@ fn critical_distance_and_files() {
         "1,1,0,0",
         "--critical-distance",
         "0.70710678",
+        "--param",
+        "l=0.6",
         "--json",
     ]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -89,6 +93,12 @@ fn bad_input_exits_2() {
             "steer", "--system", "car", "--from", "0,0,0", "--to", "1,1,0,0",
         ],
         vec!["steer", "--system", "nosuch", "--from", "0", "--to", "1"],
+        vec![
+            "steer", "--system", "car", "--from", "0,0,0,0", "--to", "1,1,0,0", "--param", "r=1",
+        ],
+        vec![
+            "steer", "--system", "car", "--from", "0,0,0,0", "--to", "1,1,0,0", "--param", "l",
+        ],
         vec![
             "steer", "--system", "car", "--from", "0,0,0,0", "--to", "1,1,0,0", "--tol", "-1",
         ],

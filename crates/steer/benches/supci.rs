@@ -6,10 +6,9 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use steer::supci::{steer, SteerOptions};
-use steer::system::Model;
 
 fn bench(c: &mut Criterion) {
-    let car = Model::car(0.6).unwrap();
+    let car = steer::builtin("car").unwrap().with_param("l", 0.6).unwrap();
     let goal = [1.0, 1.0, 0.0, 0.0];
     let one = SteerOptions {
         max_iter: 1,
@@ -22,7 +21,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("car iterative to 0.01 (3 passes)", |b| {
         b.iter(|| steer(&car, black_box(&[0.0; 4]), &goal, &all).unwrap())
     });
-    let ss = Model::sphere_sphere(1.375, 4.25).unwrap();
+    let ss = steer::builtin("sphere-sphere").unwrap();
     let sgoal = [0.05, 0.03, -0.02, 0.04, 5f64.to_radians()];
     let all_s = SteerOptions {
         tol: 1e-4,

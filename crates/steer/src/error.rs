@@ -65,6 +65,9 @@ pub enum SteerError {
     /// A planner (RRT) found no path.
     #[error("no path: {0}")]
     NoPath(String),
+    /// The free-algebra computation in `lie` failed (basis too large, not a group element, …).
+    #[error("free Lie algebra: {0}")]
+    Lie(#[from] lie::LieError),
 }
 
 /// Shorthand for an invalid-input error.

@@ -2,8 +2,8 @@
 //! Figs 4.4–4.6 and the sphere's twist of Fig 4.10.
 
 use crate::error::SteerError;
+use crate::lie_system::LieSystem;
 use crate::supci::{steer, SteerOptions, SteerReport, Strategy};
-use crate::system::Model;
 
 /// The car's wheelbase that reproduces Figs 4.4–4.6 (one pass to (1.85, 0.84), three passes to
 /// 2.0e−4 and 8.2e−4); the dissertation does not state it (docs/decisions/0401-car-wheelbase.md).
@@ -23,7 +23,7 @@ pub struct FigureRun {
 /// Figs 4.4 (one pass), 4.5 (iterative, no critical distance) and 4.6 (critical distance half
 /// the start–goal distance): the car from (0,0,0,0) to (1,1,0,0), tolerance 0.01.
 pub fn car_paths() -> Result<Vec<FigureRun>, SteerError> {
-    let car = Model::car(CAR_L)?;
+    let car = LieSystem::builtin("car")?.with_param("l", CAR_L)?;
     let from = [0.0; 4];
     let to = [1.0, 1.0, 0.0, 0.0];
     let one = SteerOptions {
@@ -54,13 +54,13 @@ pub fn car_paths() -> Result<Vec<FigureRun>, SteerError> {
     ])
 }
 
-/// Fig 4.10: a 5° twist of ψ for the unit sphere on a plane through [g1, g2], one pass, with
+/// Fig 4.10: a 5° twist of ψ for the unit sphere (r_f = 1, Eq 4.4) on a plane through [g1, g2], one pass, with
 /// the dissertation's uncompensated method (`Strategy::Forward`) or the compensated one.
 pub fn sphere_twist(
     strategy: Strategy,
     group_step: Option<usize>,
 ) -> Result<SteerReport, SteerError> {
-    let sp = Model::sphere_plane(1.0)?;
+    let sp = LieSystem::builtin("sphere-plane")?.with_param("r_f", 1.0)?;
     let opts = SteerOptions {
         max_iter: 1,
         strategy,

@@ -3,27 +3,27 @@
 //! (one pass for systems nilpotent at the chosen step), plus the iterative method (§4.1.7), a
 //! steering function for sampling-based planners and an RRT over a 2-D obstacle map.
 //!
-//! Layout: [`free`] (Hall basis, truncated tensor algebra), [`coords`] (P. Hall coordinates,
-//! Q(h), forward ↔ backward), [`word`] (flow words, bracket motions, §5.5 reductions),
-//! [`system`] (what a system must provide, built-in models), [`exec`] (ODE execution),
+//! The free algebra (P. Hall basis, truncated tensor algebra, Q(h), forward ↔ backward
+//! coordinates) is `lie`'s (`lie::hall`, `lie::tensor`, `lie::coords`), and so are the systems
+//! (`lie::system::System`, exact symbolic brackets). Layout: [`word`] (flow words, bracket
+//! motions, §5.5 reductions, a word's group element), [`system`] (what a planner needs from a
+//! system), [`lie_system`] (a `lie` system as one, with its chart), [`exec`] (ODE execution),
 //! [`supci`] (extended system, fictitious inputs, passes, iteration), [`local`] (the steering
 //! function), [`rrt`] (a planner using it), [`examples`] (the dissertation's runs).
 
-pub mod coords;
 pub mod error;
 pub mod examples;
 pub mod exec;
-pub mod free;
 pub mod lie_system;
 pub mod local;
-mod models_gen;
 pub mod rrt;
 pub mod supci;
 pub mod system;
 pub mod word;
 
 pub use error::SteerError;
-pub use free::{Bracket, FreeAlgebra, HallBasis};
+pub use lie::hall::{Bracket, HallBasis};
+pub use lie_system::LieSystem;
 pub use supci::{steer, Nominal, SteerOptions, SteerReport, StopReason, Strategy};
 pub use system::{builtin, SteerSystem};
 pub use word::{Flow, FlowWord};

@@ -1,12 +1,14 @@
 //! Any `lie::system::System` (built-in or a TOML system file) as a [`SteerSystem`]: its exact
 //! symbolic brackets (`bracket_field`) give the extended system's fields. Bracket fields are
 //! built once per bracket and cached. The chart is where the generator fields are finite
-//! (`lie` reports a non-finite value as an error), optionally narrowed by box bounds.
+//! (`lie` reports a non-finite value as an error), optionally narrowed by box bounds; the
+//! built-ins whose fields blow up at a chart edge (the car at |φ| = π/2, the spheres at their
+//! poles) get those bounds from [`LieSystem::builtin`].
 
 use crate::error::SteerError;
-use crate::free::Bracket;
 use crate::system::SteerSystem;
 use lie::field::Field;
+use lie::hall::Bracket;
 use lie::system::System;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -21,10 +23,17 @@ pub struct LieSystem {
     bounds: Vec<Option<(f64, f64)>>,
 }
 
-fn to_lie(b: &Bracket) -> lie::hall::Bracket {
-    match b {
-        Bracket::Gen(i) => lie::hall::Bracket::Gen(*i),
-        Bracket::Br(l, r) => lie::hall::Bracket::Br(Box::new(to_lie(l)), Box::new(to_lie(r))),
+/// Half-width of the open chart |u| < π/2 − 1e-6 used for tan/sec singularities.
+const HALF: f64 = std::f64::consts::FRAC_PI_2 - 1e-6;
+
+/// The chart bounds of the built-ins (state index, name it must have): the car's steering
+/// angle (tan φ, §4.1), the sphere latitudes (sec u, the charts omit the poles, §4.2, §5.8).
+fn builtin_chart(name: &str) -> &'static [(usize, &'static str)] {
+    match name {
+        "car" => &[(3, "phi")],
+        "sphere-plane" => &[(0, "u_f")],
+        "sphere-sphere" => &[(0, "u_f"), (2, "u_o")],
+        _ => &[],
     }
 }
 
@@ -48,10 +57,40 @@ impl LieSystem {
         })
     }
 
-    /// A built-in name or a path to a TOML system file (`lie::system::System::load`).
+    /// A built-in of `lie` (parameters as in its file: the car's l = 1, sphere-plane's
+    /// r_f = 1.375) with its chart bounds (`builtin_chart`).
+    pub fn builtin(name: &str) -> Result<Self, SteerError> {
+        let sys = System::builtin(name).map_err(|e| SteerError::Field(e.to_string()))?;
+        let mut s = LieSystem::new(sys)?;
+        for &(i, var) in builtin_chart(name) {
+            if s.sys.state().get(i).map(String::as_str) == Some(var) {
+                s = s.with_bound(i, -HALF, HALF);
+            }
+        }
+        Ok(s)
+    }
+
+    /// A built-in name (as [`builtin`](Self::builtin), with its chart) or a path to a TOML
+    /// system file (`lie::system::System::load`; chart: where the fields are finite).
     pub fn load(name_or_path: &str) -> Result<Self, SteerError> {
+        if System::builtin_toml(name_or_path).is_some() {
+            return LieSystem::builtin(name_or_path);
+        }
         let sys = System::load(name_or_path).map_err(|e| SteerError::Field(e.to_string()))?;
         LieSystem::new(sys)
+    }
+
+    /// The same system with parameter `name` set to `value` (e.g. the car's `l`), keeping the
+    /// chart bounds; brackets are re-derived (the cache starts empty).
+    pub fn with_param(self, name: &str, value: f64) -> Result<Self, SteerError> {
+        let sys = self
+            .sys
+            .with_param(name, value)
+            .map_err(|e| SteerError::Field(e.to_string()))?;
+        let bounds = self.bounds;
+        let mut s = LieSystem::new(sys)?;
+        s.bounds = bounds;
+        Ok(s)
     }
 
     /// Restrict state `i` to the open interval (lo, hi) (e.g. |φ| < π/2 for the car).
@@ -87,7 +126,7 @@ impl LieSystem {
         }
         let f = self
             .sys
-            .bracket_field(&to_lie(b))
+            .bracket_field(b)
             .map_err(|e| SteerError::Field(format!("{b}: {e}")))?;
         cache.insert(b.clone(), f.clone());
         Ok(f)

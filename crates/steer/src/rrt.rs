@@ -252,7 +252,7 @@ pub fn example_car_problem() -> Result<
         Vec<f64>,
         Vec<f64>,
         RrtOptions,
-        crate::local::SupciPlanner<crate::system::Model>,
+        crate::local::SupciPlanner<crate::lie_system::LieSystem>,
     ),
     SteerError,
 > {
@@ -274,7 +274,8 @@ pub fn example_car_problem() -> Result<
         seed: 7,
     };
     let planner = crate::local::SupciPlanner {
-        sys: crate::system::Model::car(0.6)?,
+        sys: crate::lie_system::LieSystem::builtin("car")?
+            .with_param("l", crate::examples::CAR_L)?,
         opts: crate::supci::SteerOptions {
             max_iter: 4,
             tol: 0.02,

@@ -3,16 +3,37 @@
 //! P. Hall coordinates by ḣ = Q(h) v (Eq 3.6–3.7), real inputs as words of constant-input
 //! flows, execution on the true system, and the iterative method of §4.1.7.
 
-use crate::coords::{compose_backward, factor_forward, HallFlow};
 use crate::error::{invalid, SteerError};
 use crate::exec::{execute, ExecOptions, Execution};
-use crate::free::{Bracket, FreeAlgebra, HallBasis};
 use crate::system::{check_state, SteerSystem};
 use crate::word::{coordinate_motion, FlowWord};
+use lie::coords::PHallCoords;
+use lie::hall::{Bracket, HallBasis};
 use nalgebra::{DMatrix, DVector};
 use ode_solvers::{Dop853, OutputType};
 use serde::Serialize;
 use std::cell::RefCell;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Shared P. Hall coordinates by (generators, step).
+type CoordsCache = Mutex<HashMap<(usize, usize), Arc<PHallCoords>>>;
+
+/// P. Hall coordinates (Q(h), forward/backward changes, `lie::coords`) of the free nilpotent
+/// group on `m` generators of step `k`, built once per (m, k) and shared: building them
+/// derives Q(h) symbolically (decision 0201), which costs more than a whole car pass.
+pub fn hall_coords(m: usize, k: usize) -> Result<Arc<PHallCoords>, SteerError> {
+    static CACHE: OnceLock<CoordsCache> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(pc) = cache.lock().ok().and_then(|c| c.get(&(m, k)).cloned()) {
+        return Ok(pc);
+    }
+    let pc = Arc::new(PHallCoords::new(&HallBasis::new(m, k)?)?);
+    if let Ok(mut c) = cache.lock() {
+        c.insert((m, k), pc.clone());
+    }
+    Ok(pc)
+}
 
 /// The nominal trajectory γ of the extended system (§3.3, §4.1.6).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -98,7 +119,7 @@ pub fn closure<S: SteerSystem + ?Sized>(
 ) -> Result<Vec<Bracket>, SteerError> {
     check_state(sys, x)?;
     let n = sys.dim();
-    let len = max_len.min(sys.max_bracket_len()).max(1);
+    let len = max_len.max(1);
     let hb = HallBasis::new(sys.inputs(), len)?;
     let mut chosen: Vec<Bracket> = Vec::new();
     let mut cols: Vec<Vec<f64>> = Vec::new();
@@ -213,7 +234,7 @@ struct HallOde<'a, S: SteerSystem + ?Sized> {
     map: &'a [usize],
     p0: Vec<f64>,
     dir: Vec<f64>,
-    flow: &'a RefCell<HallFlow>,
+    coords: &'a PHallCoords,
     err: &'a RefCell<Option<SteerError>>,
     threshold: f64,
     seg_t0: f64,
@@ -245,13 +266,17 @@ impl<S: SteerSystem + ?Sized> ode_solvers::System<f64, ode_solvers::DVector<f64>
             self.threshold,
         ) {
             Ok(vs) => {
-                let mut flow = self.flow.borrow_mut();
-                let s = flow.algebra().basis().len();
                 let mut v = vec![0.0; s];
                 for (k, &j) in self.map.iter().enumerate() {
                     v[j] = vs[k];
                 }
-                flow.hdot(h, &v, &mut dy.as_mut_slice()[..s]);
+                if let Err(e) = self.coords.q_apply(h, &v, &mut dy.as_mut_slice()[..s]) {
+                    dy.iter_mut().for_each(|d| *d = 0.0);
+                    let mut slot = self.err.borrow_mut();
+                    if slot.is_none() {
+                        *slot = Some(e.into());
+                    }
+                }
             }
             Err(e) => {
                 dy.iter_mut().for_each(|d| *d = 0.0);
@@ -277,18 +302,21 @@ impl<S: SteerSystem + ?Sized> ode_solvers::System<f64, ode_solvers::DVector<f64>
 pub fn backward_coordinates<S: SteerSystem + ?Sized>(
     sys: &S,
     basis: &[Bracket],
-    alg: &FreeAlgebra,
+    coords: &PHallCoords,
     path: &[Vec<f64>],
     rtol: f64,
     threshold: f64,
 ) -> Result<Vec<f64>, SteerError> {
-    let s = alg.basis().len();
+    let s = coords.len();
     let map: Vec<usize> = basis
         .iter()
         .map(|b| {
-            alg.basis().index_of(b).ok_or_else(|| {
+            coords.basis().index_of(b).ok_or_else(|| {
                 invalid(
-                    format!("closure element {b} beyond the group step {}", alg.step()),
+                    format!(
+                        "closure element {b} beyond the group step {}",
+                        coords.basis().max_len()
+                    ),
                     "a step at least the longest closure bracket",
                 )
             })
@@ -309,7 +337,6 @@ pub fn backward_coordinates<S: SteerSystem + ?Sized>(
         }
     }
     let mut h = ode_solvers::DVector::<f64>::zeros(s);
-    let flow = RefCell::new(HallFlow::new(alg.clone()));
     let err: RefCell<Option<SteerError>> = RefCell::new(None);
     for (seg, w) in path.windows(2).enumerate() {
         let dir: Vec<f64> = w[1].iter().zip(&w[0]).map(|(b, a)| b - a).collect();
@@ -322,7 +349,7 @@ pub fn backward_coordinates<S: SteerSystem + ?Sized>(
             map: &map,
             p0: w[0].clone(),
             dir,
-            flow: &flow,
+            coords,
             err: &err,
             threshold,
             seg_t0: seg as f64,
@@ -361,14 +388,20 @@ pub fn backward_coordinates<S: SteerSystem + ?Sized>(
     Ok(h.iter().cloned().collect())
 }
 
-/// Turn backward coordinates into a flow word (the real inputs).
-pub fn realize(alg: &FreeAlgebra, h_backward: &[f64], strategy: Strategy) -> (FlowWord, f64) {
-    let target = compose_backward(alg, h_backward);
-    let hb = alg.basis();
+/// Turn backward coordinates into a flow word (the real inputs), with the norm of the Hall
+/// coordinates of log(word⁻¹ · target) in the free group (what the word misses).
+pub fn realize(
+    coords: &PHallCoords,
+    h_backward: &[f64],
+    strategy: Strategy,
+) -> Result<(FlowWord, f64), SteerError> {
+    let alg = coords.algebra();
+    let target = coords.group_from_backward(h_backward)?;
+    let hb = coords.basis();
     let mut word = FlowWord::new();
     match strategy {
         Strategy::Forward => {
-            let ht = factor_forward(alg, &target);
+            let ht = coords.forward_from_group(&target)?;
             for (j, e) in hb.elements().iter().enumerate() {
                 if ht[j].abs() > 1e-14 {
                     word.extend(&coordinate_motion(&e.tree, ht[j]));
@@ -377,26 +410,24 @@ pub fn realize(alg: &FreeAlgebra, h_backward: &[f64], strategy: Strategy) -> (Fl
         }
         Strategy::Exact => {
             let mut r = target.clone();
-            for len in 1..=alg.step() {
-                let c = alg.log_coords(&r);
-                for (j, e) in hb.elements().iter().enumerate() {
-                    if e.length != len || c[j].abs() <= 1e-14 {
+            for len in 1..=hb.max_len() {
+                let c = coords.first_kind_from_group(&r)?;
+                for j in hb.range_of_length(len) {
+                    if c[j].abs() <= 1e-14 {
                         continue;
                     }
-                    let w = coordinate_motion(&e.tree, c[j]);
-                    let winv = alg.word_element(&w.inverse().pairs());
-                    r = alg.mul(&winv, &r);
+                    let w = coordinate_motion(&hb.elements()[j].tree, c[j]);
+                    r = w.inverse().group_element(&alg)?.mul(&r)?;
                     word.extend(&w);
                 }
             }
         }
     }
     let word = word.simplified(0.0);
-    let reached = alg.word_element(&word.pairs());
-    let resid = alg.mul(&alg.inverse(&reached), &target);
-    let rc = alg.log_coords(&resid);
+    let resid = word.group_element(&alg)?.inverse()?.mul(&target)?;
+    let rc = coords.first_kind_from_group(&resid)?;
     let norm = rc.iter().map(|v| v * v).sum::<f64>().sqrt();
-    (word, norm)
+    Ok((word, norm))
 }
 
 /// Plan one pass along the polyline `path` (path[0] = start).
@@ -412,9 +443,9 @@ pub fn plan_pass<S: SteerSystem + ?Sized>(
         check_state(sys, p)?;
     }
     let basis = closure(sys, from, opts.max_len, opts.rank_tol)?;
-    let longest = basis.iter().map(|b| b.len()).max().unwrap_or(1);
+    let longest = basis.iter().map(|b| b.length()).max().unwrap_or(1);
     let step = opts.group_step.unwrap_or(longest).max(longest);
-    let alg = FreeAlgebra::new(sys.inputs(), step)?;
+    let coords = hall_coords(sys.inputs(), step)?;
     let xdot0: Vec<f64> = if path.len() >= 2 {
         path[1].iter().zip(&path[0]).map(|(b, a)| b - a).collect()
     } else {
@@ -424,21 +455,16 @@ pub fn plan_pass<S: SteerSystem + ?Sized>(
     let h = backward_coordinates(
         sys,
         &basis,
-        &alg,
+        &coords,
         path,
         opts.hall_tol,
         opts.singular_threshold,
     )?;
-    let ht = factor_forward(&alg, &compose_backward(&alg, &h));
-    let (word, group_residual) = realize(&alg, &h, opts.strategy);
+    let ht = coords.forward_from_backward(&h)?;
+    let (word, group_residual) = realize(&coords, &h, opts.strategy)?;
     Ok(PassPlan {
         closure: basis.iter().map(|b| b.label()).collect(),
-        hall: alg
-            .basis()
-            .elements()
-            .iter()
-            .map(|e| e.tree.label())
-            .collect(),
+        hall: coords.basis().labels(),
         v_start,
         h_backward: h,
         h_forward: ht,

@@ -3,7 +3,9 @@
 //! right-to-left compositions). Bracket motions (Eq 3.9 and its recursion), inverses (a
 //! negative coordinate: reversed order, §3.3), and the two simplifications of §5.5.
 
-use crate::free::Bracket;
+use crate::error::SteerError;
+use lie::hall::Bracket;
+use lie::tensor::{Tensor, TensorAlgebra};
 use serde::Serialize;
 
 /// One flow: input `field` (0-based generator index) held at sign(time) for |time|.
@@ -61,6 +63,21 @@ impl FlowWord {
         FlowWord {
             flows: p.iter().map(|&(f, t)| Flow::new(f, t)).collect(),
         }
+    }
+
+    /// The word's element of the free nilpotent group (a `lie` tensor):
+    /// e^{t_1 b_{f_1}} e^{t_2 b_{f_2}} ··· — first flow leftmost, the Chen–Fliess convention of
+    /// Eq 3.7 (Ṡ = S·Σ b_i v_i) and of `lie::coords` (decision 0202). Errors if a flow names a
+    /// generator the algebra does not have.
+    pub fn group_element(&self, alg: &TensorAlgebra) -> Result<Tensor, SteerError> {
+        let mut g = alg.one();
+        let mut tmp = alg.zero();
+        for f in &self.flows {
+            let e = alg.generator(f.field)?.scale(f.time).exp()?;
+            g.mul_into(&e, &mut tmp)?;
+            std::mem::swap(&mut g, &mut tmp);
+        }
+        Ok(g)
     }
 
     /// (field, signed time) pairs.
@@ -155,7 +172,7 @@ pub fn bracket_motion(b: &Bracket, eps: f64) -> FlowWord {
 /// ε = |coef|^{1/len b}; a negative coefficient takes the inverse word (a generator: the input
 /// at −1; a bracket: the reversed order, §3.3). Simplified by §5.5's reductions.
 pub fn coordinate_motion(b: &Bracket, coef: f64) -> FlowWord {
-    let len = b.len();
+    let len = b.length();
     if coef == 0.0 {
         return FlowWord::new();
     }

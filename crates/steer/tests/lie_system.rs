@@ -1,49 +1,33 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
-//! `lie` systems (built-ins and TOML files) steer like steer's own models, and the two
-//! independent bracket derivations (lie's symbolic engine, steer's sympy-generated models)
-//! agree.
+//! `lie` systems (built-ins with their charts, and TOML files) as steer systems.
 
-use steer::free::HallBasis;
 use steer::lie_system::LieSystem;
 use steer::supci::{steer, SteerOptions};
-use steer::system::{Model, SteerSystem};
+use steer::system::SteerSystem;
 
+/// The built-ins carry their charts: the car's |φ| < π/2, the spheres' |u| < π/2.
 #[test]
-fn brackets_agree_with_steer_models() {
-    let pairs: Vec<(LieSystem, Box<dyn SteerSystem>)> = vec![
-        (
-            LieSystem::new(
-                lie::system::System::builtin("car")
-                    .unwrap()
-                    .with_param("l", 0.6)
-                    .unwrap(),
-            )
-            .unwrap(),
-            Box::new(Model::car(0.6).unwrap()),
-        ),
-        (
-            LieSystem::load("sphere-sphere").unwrap(),
-            Box::new(Model::sphere_sphere(1.375, 4.25).unwrap()),
-        ),
-    ];
-    for (l, m) in &pairs {
-        let n = m.dim();
-        let x: Vec<f64> = (0..n).map(|i| 0.1 + 0.11 * i as f64).collect();
-        let hb = HallBasis::new(2, m.max_bracket_len().min(4)).unwrap();
-        for e in hb.elements() {
-            let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
-            l.bracket(&e.tree, &x, &mut a).unwrap();
-            m.bracket(&e.tree, &x, &mut b).unwrap();
-            for i in 0..n {
-                assert!(
-                    (a[i] - b[i]).abs() < 1e-12 * (1.0 + b[i].abs()),
-                    "{} {}: {a:?} vs {b:?}",
-                    m.name(),
-                    e.tree
-                );
-            }
-        }
-    }
+fn builtin_charts() {
+    let car = LieSystem::builtin("car").unwrap();
+    assert!(car.chart(&[0.0, 0.0, 0.0, 1.5]).is_ok());
+    let e = car.chart(&[0.0, 0.0, 0.0, 1.58]).unwrap_err();
+    assert!(e.contains("phi"), "{e}");
+    // with_param keeps the chart and changes the fields
+    let car6 = car.with_param("l", 0.6).unwrap();
+    assert!(car6.chart(&[0.0, 0.0, 0.0, 1.58]).is_err());
+    let mut g = [0.0; 4];
+    car6.generator(0, &[0.0, 0.0, 0.0, 0.3], &mut g);
+    assert!((g[2] - 0.3f64.tan() / 0.6).abs() < 1e-14, "{g:?}");
+    let ss = LieSystem::load("sphere-sphere").unwrap();
+    assert!(ss
+        .chart(&[0.0, 0.0, 1.58, 0.0, 0.0])
+        .unwrap_err()
+        .contains("u_o"));
+    assert!(LieSystem::builtin("no-such-system").is_err());
+    assert!(LieSystem::builtin("car")
+        .unwrap()
+        .with_param("r", 1.0)
+        .is_err());
 }
 
 #[test]

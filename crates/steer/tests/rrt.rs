@@ -4,7 +4,6 @@
 use steer::local::{steer_between, LocalPlanner};
 use steer::rrt::{example_car_problem, rrt};
 use steer::supci::SteerOptions;
-use steer::system::Model;
 
 #[test]
 fn rrt_car_around_a_disc() {
@@ -37,7 +36,7 @@ fn rrt_car_around_a_disc() {
 
 #[test]
 fn steering_function_plan_or_reason() {
-    let car = Model::car(0.6).unwrap();
+    let car = steer::builtin("car").unwrap().with_param("l", 0.6).unwrap();
     let p = steer_between(
         &car,
         &[0.0; 4],

@@ -3,9 +3,29 @@
 //! (exact one-pass landing for nilpotent systems), plus the error paths.
 
 use rand::{Rng, SeedableRng};
+use steer::examples::CAR_L;
+use steer::lie_system::LieSystem;
 use steer::supci::*;
-use steer::system::{builtin, AffineSystem, Model, SteerSystem};
+use steer::system::{builtin, SteerSystem};
 use steer::SteerError;
+
+/// lie's built-in car with wheelbase `l` (decision 0401: l = 0.6 reproduces Figs 4.4–4.6).
+fn car_l(l: f64) -> LieSystem {
+    builtin("car").unwrap().with_param("l", l).unwrap()
+}
+
+/// lie's built-in sphere on a plane with radius `r_f` (Eq 5.2; Eq 4.4 is r_f = 1).
+fn sphere_plane(r_f: f64) -> LieSystem {
+    builtin("sphere-plane")
+        .unwrap()
+        .with_param("r_f", r_f)
+        .unwrap()
+}
+
+/// A system from a TOML text (fields as expressions of the state).
+fn from_toml(text: &str) -> LieSystem {
+    LieSystem::new(lie::system::System::from_toml_str(text, "test").unwrap()).unwrap()
+}
 
 const GOAL: [f64; 4] = [1.0, 1.0, 0.0, 0.0];
 
@@ -13,7 +33,7 @@ const GOAL: [f64; 4] = [1.0, 1.0, 0.0, 0.0];
 #[test]
 fn car_fictitious_inputs_and_hall_coordinates() {
     for l in [0.6, 1.0, 2.5] {
-        let car = Model::car(l).unwrap();
+        let car = car_l(l);
         let p = plan_pass(
             &car,
             &[vec![0.0; 4], GOAL.to_vec()],
@@ -38,7 +58,7 @@ fn car_fictitious_inputs_and_hall_coordinates() {
 /// the g4 motion lasting l^{1/3} (Eq 3.9 recursion) we get (1.8505, 0.8434, 0, 0).
 #[test]
 fn car_one_pass_fig_4_4() {
-    let car = Model::car(0.6).unwrap();
+    let car = car_l(0.6);
     let opts = SteerOptions {
         max_iter: 1,
         ..Default::default()
@@ -71,7 +91,7 @@ fn car_one_pass_fig_4_4() {
 /// distance of half the start–goal distance.
 #[test]
 fn car_iterative_figs_4_5_and_4_6() {
-    let car = Model::car(0.6).unwrap();
+    let car = car_l(0.6);
     let r = steer(&car, &[0.0; 4], &GOAL, &SteerOptions::default()).unwrap();
     assert!(r.converged() && r.passes.len() == 3, "{:?}", r.errors());
     assert!(r.error < 0.01);
@@ -86,9 +106,11 @@ fn car_iterative_figs_4_5_and_4_6() {
     assert_eq!(format!("{:.1e}", rc.error), "8.2e-4");
     // the first pass aims at the midpoint
     assert!((rc.passes[0].target[0] - 0.5).abs() < 1e-12);
-    // and the builtin car is this car
+    // the builtin car keeps lie's file default l = 1 (docs/architecture/steer.md); the
+    // dissertation's runs set l = CAR_L, as steer::examples::car_paths does
     let b = builtin("car").unwrap();
-    let rb = steer(b.as_ref(), &[0.0; 4], &GOAL, &SteerOptions::default()).unwrap();
+    assert_eq!(b.system().param_values(), &[1.0]);
+    let rb = steer(&car_l(CAR_L), &[0.0; 4], &GOAL, &SteerOptions::default()).unwrap();
     assert_eq!(rb.errors(), r.errors());
 }
 
@@ -107,7 +129,7 @@ fn nilpotent_one_pass_exact() {
                 tol: 1e-9,
                 ..Default::default()
             };
-            let r = steer(sys.as_ref(), &a, &b, &opts).unwrap();
+            let r = steer(&sys, &a, &b, &opts).unwrap();
             assert!(r.error < 1e-8, "{name}: {a:?} → {b:?}: {}", r.error);
             assert!(r.passes[0].plan.group_residual < 1e-10);
         }
@@ -119,7 +141,7 @@ fn nilpotent_one_pass_exact() {
         strategy: Strategy::Forward,
         ..Default::default()
     };
-    let r = steer(sys.as_ref(), &[0.0; 4], &[0.5, -0.3, 0.4, 0.6], &opts).unwrap();
+    let r = steer(&sys, &[0.0; 4], &[0.5, -0.3, 0.4, 0.6], &opts).unwrap();
     assert!(r.error > 1e-3 && r.passes[0].plan.group_residual > 1e-3);
 }
 
@@ -127,7 +149,7 @@ fn nilpotent_one_pass_exact() {
 /// errors 0.013 (sphere) and 0.03 (plane).
 #[test]
 fn sphere_plane_twist_section_4_2() {
-    let sp = Model::sphere_plane(1.0).unwrap();
+    let sp = sphere_plane(1.0);
     let d = 5f64.to_radians();
     let goal = [0.0, 0.0, 0.0, 0.0, d];
     let errs = |x: &[f64]| {
@@ -162,7 +184,7 @@ fn sphere_plane_twist_section_4_2() {
 
 #[test]
 fn goal_outside_chart_is_an_error() {
-    let car = Model::car(0.6).unwrap();
+    let car = car_l(0.6);
     let e = steer(
         &car,
         &[0.0; 4],
@@ -172,7 +194,7 @@ fn goal_outside_chart_is_an_error() {
     .unwrap_err();
     assert!(matches!(e, SteerError::OutsideChart { .. }), "{e}");
     assert!(e.to_string().contains("phi"), "{e}");
-    let sp = Model::sphere_plane(1.0).unwrap();
+    let sp = sphere_plane(1.0);
     let e = steer(
         &sp,
         &[0.0; 5],
@@ -188,15 +210,11 @@ fn goal_outside_chart_is_an_error() {
 #[test]
 fn not_controllable_is_an_error() {
     // ẋ = u1 e1 + u2 e2 in R^3: brackets vanish, rank 2
-    let sys = AffineSystem::new(
-        "flat",
-        3,
-        vec![
-            (vec![1.0, 0.0, 0.0], vec![0.0; 9]),
-            (vec![0.0, 1.0, 0.0], vec![0.0; 9]),
-        ],
-    )
-    .unwrap();
+    let sys = from_toml(
+        "name = \"flat\"\nstate = [\"a\", \"b\", \"c\"]\n\
+         [[field]]\ncomponents = [\"1\", \"0\", \"0\"]\n\
+         [[field]]\ncomponents = [\"0\", \"1\", \"0\"]\n",
+    );
     let e = steer(&sys, &[0.0; 3], &[0.0, 0.0, 1.0], &SteerOptions::default()).unwrap_err();
     match e {
         SteerError::NotControllable { rank, dim, .. } => assert_eq!((rank, dim), (2, 3)),
@@ -207,7 +225,7 @@ fn not_controllable_is_an_error() {
 #[test]
 fn singular_basis_names_the_point() {
     // ẋ = x u: B(x) = x is singular at 0, which the nominal 1 → −1 crosses at t = ½
-    let sys = AffineSystem::new("scalar", 1, vec![(vec![0.0], vec![1.0])]).unwrap();
+    let sys = from_toml("name = \"scalar\"\nstate = [\"x\"]\n[[field]]\ncomponents = [\"x\"]\n");
     let e = plan_pass(&sys, &[vec![1.0], vec![-1.0]], &SteerOptions::default()).unwrap_err();
     match e {
         SteerError::SingularBasis { at, time, .. } => {
@@ -223,18 +241,18 @@ fn singular_basis_names_the_point() {
 /// Every bracket the models give equals the Jacobian formula (Eq 3.3) by central differences.
 #[test]
 fn model_brackets_match_finite_differences() {
-    use steer::free::{Bracket, HallBasis};
-    let models: Vec<Box<dyn SteerSystem>> = vec![
-        Box::new(Model::car(0.7).unwrap()),
-        Box::new(Model::sphere_plane(1.3).unwrap()),
-        Box::new(Model::sphere_sphere(1.375, 4.25).unwrap()),
-        Box::new(AffineSystem::chained(5).unwrap()),
-        Box::new(AffineSystem::brockett()),
+    use steer::{Bracket, HallBasis};
+    let models: Vec<(LieSystem, usize)> = vec![
+        (car_l(0.7), 4),
+        (sphere_plane(1.3), 3),
+        (builtin("sphere-sphere").unwrap(), 3),
+        (builtin("chained5").unwrap(), 4),
+        (builtin("brockett").unwrap(), 4),
     ];
-    for sys in &models {
+    for (sys, max_len) in &models {
         let n = sys.dim();
         let x: Vec<f64> = (0..n).map(|i| 0.2 + 0.13 * i as f64).collect();
-        let hb = HallBasis::new(2, sys.max_bracket_len().min(4)).unwrap();
+        let hb = HallBasis::new(2, *max_len).unwrap();
         let field = |b: &Bracket, y: &[f64]| {
             let mut o = vec![0.0; n];
             sys.bracket(b, y, &mut o).unwrap();
@@ -277,29 +295,13 @@ fn model_brackets_match_finite_differences() {
 /// [g_i, g_j] = e_{y_ij}); any m works and one pass is exact.
 #[test]
 fn three_inputs_free_step_two() {
-    let n = 6;
     // states x1, x2, x3, y12, y13, y23; g_i = e_i + ½ Σ_j (±x_j) e_{y_ij}
-    let y = |i: usize, j: usize| match (i.min(j), i.max(j)) {
-        (0, 1) => 3,
-        (0, 2) => 4,
-        _ => 5,
-    };
-    let fields: Vec<(Vec<f64>, Vec<f64>)> = (0..3)
-        .map(|i| {
-            let mut a = vec![0.0; n];
-            a[i] = 1.0;
-            let mut am = vec![0.0; n * n];
-            for j in 0..3 {
-                if j != i {
-                    let s = if i < j { -0.5 } else { 0.5 };
-                    am[y(i, j) * n + j] = s;
-                }
-            }
-            (a, am)
-        })
-        .collect();
-    let sys = AffineSystem::new("free3", n, fields).unwrap();
-    assert!(AffineSystem::new("bad", 2, vec![(vec![1.0], vec![0.0; 4])]).is_err());
+    let sys = from_toml(
+        "name = \"free3\"\nstate = [\"x1\", \"x2\", \"x3\", \"y12\", \"y13\", \"y23\"]\n\
+         [[field]]\ncomponents = [\"1\", \"0\", \"0\", \"-0.5*x2\", \"-0.5*x3\", \"0\"]\n\
+         [[field]]\ncomponents = [\"0\", \"1\", \"0\", \"0.5*x1\", \"0\", \"-0.5*x3\"]\n\
+         [[field]]\ncomponents = [\"0\", \"0\", \"1\", \"0\", \"0.5*x1\", \"0.5*x2\"]\n",
+    );
     let opts = SteerOptions {
         max_iter: 1,
         tol: 1e-9,
@@ -331,12 +333,12 @@ fn nominal_waypoints_and_samples() {
         tol: 1e-9,
         ..Default::default()
     };
-    let line = steer(sys.as_ref(), &a, &b, &base).unwrap();
+    let line = steer(&sys, &a, &b, &base).unwrap();
     let wp = SteerOptions {
         nominal: Nominal::Waypoints(w.clone()),
         ..base.clone()
     };
-    let rw = steer(sys.as_ref(), &a, &b, &wp).unwrap();
+    let rw = steer(&sys, &a, &b, &wp).unwrap();
     let mut samples = vec![a.to_vec()];
     samples.extend(w.iter().cloned());
     samples.push(b.to_vec());
@@ -344,7 +346,7 @@ fn nominal_waypoints_and_samples() {
         nominal: Nominal::Samples(samples),
         ..base.clone()
     };
-    let rs = steer(sys.as_ref(), &a, &b, &sp).unwrap();
+    let rs = steer(&sys, &a, &b, &sp).unwrap();
     assert!(line.error < 1e-8 && rw.error < 1e-8 && rs.error < 1e-8);
     let (hl, hw, hs) = (
         &line.passes[0].plan.h_backward,

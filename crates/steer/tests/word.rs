@@ -1,7 +1,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 //! Flow words: §5.5's bracket decompositions of g4 and g5, reductions, inverses.
 
-use steer::free::{Bracket, FreeAlgebra};
+use lie::coords::PHallCoords;
+use lie::hall::{Bracket, HallBasis};
 use steer::word::{bracket_motion, coordinate_motion, FlowWord};
 
 fn g(i: usize) -> Bracket {
@@ -100,15 +101,20 @@ fn reductions_merge_and_cancel() {
 /// group: log of the word's element has [g1,g2]-coordinate exactly ε² and nothing of length 1.
 #[test]
 fn commutator_moves_along_the_bracket() {
-    let alg = FreeAlgebra::new(2, 4).unwrap();
+    let pc = PHallCoords::new(&HallBasis::new(2, 4).unwrap()).unwrap();
+    let alg = pc.algebra();
+    let log_coords = |w: &FlowWord| {
+        pc.first_kind_from_group(&w.group_element(&alg).unwrap())
+            .unwrap()
+    };
     for &eps in &[0.1, 0.7, 1.3] {
         let w = bracket_motion(&Bracket::br(g(0), g(1)), eps);
-        let c = alg.log_coords(&alg.word_element(&w.pairs()));
+        let c = log_coords(&w);
         assert!(c[0].abs() < 1e-14 && c[1].abs() < 1e-14);
         assert!((c[2] - eps * eps).abs() < 1e-13, "{c:?}");
         // a negative coordinate by reversed order
         let wn = coordinate_motion(&Bracket::br(g(0), g(1)), -eps * eps);
-        let cn = alg.log_coords(&alg.word_element(&wn.pairs()));
+        let cn = log_coords(&wn);
         assert!((cn[2] + eps * eps).abs() < 1e-13, "{cn:?}");
         assert_eq!(wn.flows[0].field, 1);
     }
@@ -118,7 +124,7 @@ fn commutator_moves_along_the_bracket() {
         (4, Bracket::br(g(1), Bracket::br(g(0), g(1)))),
     ] {
         let w = coordinate_motion(&b, 0.2);
-        let c = alg.log_coords(&alg.word_element(&w.pairs()));
+        let c = log_coords(&w);
         for (i, ci) in c.iter().enumerate().take(5) {
             let want = if i == j { 0.2 } else { 0.0 };
             assert!((ci - want).abs() < 1e-13, "{b}: {c:?}");

@@ -1,5 +1,7 @@
 //! `manip steer`: SUPCI with the iterative method (§3.3, §4.1.7) between two states of a
-//! built-in system, as JSON, text, and optionally an SVG of the path with the car's outline at
+//! `lie` system (built-in with its chart, or a TOML file), parameters as in its file unless
+//! `--param name=value` overrides them (the car's file has l = 1; `--param l=0.6` is the
+//! wheelbase that reproduces Figs 4.4–4.6, decision 0401), as JSON, text, and optionally an SVG of the path with the car's outline at
 //! intervals, start and goal (like Figs 4.4–4.6), drawn through `crate::figure`.
 
 use crate::cmd::{parse_list, print_json};
@@ -17,6 +19,10 @@ pub struct Args {
     /// TOML system file.
     #[arg(long)]
     pub system: String,
+    /// Override a parameter of the system, e.g. `--param l=0.6` for the car of Figs 4.4–4.6
+    /// (repeatable; default: the values in the system's file, the car's l = 1).
+    #[arg(long = "param")]
+    pub params: Vec<String>,
     /// Start state, comma-separated.
     #[arg(long, allow_hyphen_values = true)]
     pub from: String,
@@ -55,18 +61,14 @@ fn steer_err(e: SteerError) -> CliError {
 
 /// Run `manip steer`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    // steer's built-ins (with their charts; the car with l = 0.6), else any `lie` system:
-    // a built-in of `lie` (unicycle, …) or a TOML system file.
-    let sys: Box<dyn steer::SteerSystem + Send + Sync> = if Path::new(&args.system).is_file() {
-        Box::new(steer::lie_system::LieSystem::load(&args.system).map_err(steer_err)?)
-    } else {
-        match steer::builtin(&args.system) {
-            Ok(s) => s,
-            Err(_) => {
-                Box::new(steer::lie_system::LieSystem::load(&args.system).map_err(steer_err)?)
-            }
-        }
-    };
+    let mut sys = steer::LieSystem::load(&args.system).map_err(steer_err)?;
+    for p in &args.params {
+        let (name, value) = p
+            .split_once('=')
+            .and_then(|(n, v)| Some((n.trim(), v.trim().parse::<f64>().ok()?)))
+            .ok_or_else(|| CliError::input(format!("--param '{p}': expected name=number")))?;
+        sys = sys.with_param(name, value).map_err(steer_err)?;
+    }
     let from = parse_list("--from", &args.from)?;
     let to = parse_list("--to", &args.to)?;
     let strategy = match args.strategy.as_str() {
@@ -86,13 +88,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         group_step: args.group_step,
         ..Default::default()
     };
-    let report = steer(sys.as_ref(), &from, &to, &opts).map_err(steer_err)?;
+    let report = steer(&sys, &from, &to, &opts).map_err(steer_err)?;
     if let Some(path) = &args.plot {
-        write_plot(
-            &report,
-            path,
-            report.system == "car" && report.from.len() == 4,
-        )?;
+        let names = sys.system().param_names();
+        let wheelbase = names
+            .iter()
+            .position(|n| n == "l")
+            .filter(|_| report.system == "car" && report.from.len() == 4)
+            .and_then(|i| sys.system().param_values().get(i).copied());
+        write_plot(&report, path, wheelbase)?;
     }
     let inputs: Vec<_> = report
         .inputs()
@@ -153,7 +157,7 @@ fn stop_name(s: &StopReason) -> String {
 }
 
 /// The car's outline at (x, y, θ, φ): body from 0.25 behind the rear axle to 0.25 beyond the
-/// front one (wheelbase 0.6, the builtin's), width 0.4, and the front wheel turned by φ.
+/// front one (wheelbase l), width 0.4, and the front wheel turned by φ.
 type Polyline = Vec<(f64, f64)>;
 
 fn car_outline(x: &[f64], l: f64) -> (Polyline, Polyline) {
@@ -178,8 +182,8 @@ fn car_outline(x: &[f64], l: f64) -> (Polyline, Polyline) {
 }
 
 /// Draw the path in the plane of the first two states; for the car, its outline at intervals
-/// and at start and goal. Written atomically (temp file + rename).
-pub fn write_plot(report: &SteerReport, path: &Path, car: bool) -> Result<(), CliError> {
+/// and at start and goal (`car`: its wheelbase). Written atomically (temp file + rename).
+pub fn write_plot(report: &SteerReport, path: &Path, car: Option<f64>) -> Result<(), CliError> {
     let mut series = Vec::new();
     for (i, p) in report.passes.iter().enumerate() {
         let pts: Vec<(f64, f64)> = p
@@ -189,14 +193,14 @@ pub fn write_plot(report: &SteerReport, path: &Path, car: bool) -> Result<(), Cl
             .map(|s| (s.x[0], s.x[1]))
             .collect();
         series.push(Series::line(format!("pass {}", i + 1), pts, i));
-        if car {
+        if let Some(l) = car {
             let samples = &p.execution.samples;
             let total = samples.last().map(|s| s.t).unwrap_or(0.0);
             let k = 12usize;
             let mut next = 0.0;
             for s in samples {
                 if s.t + 1e-12 >= next {
-                    let (body, wheel) = car_outline(&s.x, steer::examples::CAR_L);
+                    let (body, wheel) = car_outline(&s.x, l);
                     series.push(Series::outline(body, i));
                     series.push(Series::outline(wheel, i));
                     next += total / k as f64;
@@ -207,8 +211,8 @@ pub fn write_plot(report: &SteerReport, path: &Path, car: bool) -> Result<(), Cl
     let names = ["start", "goal"];
     for (j, x) in [&report.from, &report.goal].into_iter().enumerate() {
         series.push(Series::points(names[j], vec![(x[0], x[1])], 6 + j));
-        if car {
-            let (body, wheel) = car_outline(x, steer::examples::CAR_L);
+        if let Some(l) = car {
+            let (body, wheel) = car_outline(x, l);
             series.push(Series::outline(body, 6 + j));
             series.push(Series::outline(wheel, 6 + j));
         }

@@ -24,7 +24,7 @@ pub fn car_paths(_opts: &SuiteOptions) -> Result<Section, CliError> {
     let mut results = Vec::new();
     for (run, (fig, reference)) in runs.iter().zip(CAR_REFERENCE) {
         let r = &run.report;
-        let svg = crate::cmd::steer::plot_svg(r, true, Some(run.figure))?;
+        let svg = crate::cmd::steer::plot_svg(r, Some(steer::examples::CAR_L), Some(run.figure))?;
         figures.push(Figure {
             file: format!(
                 "{}-car.svg",

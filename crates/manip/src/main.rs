@@ -36,6 +36,8 @@ enum Command {
     Ik(cmd::ik::Args),
     /// Evaluate a fuzzy controller (slip-ball, slip-cube or an .fll file).
     Fuzzy(cmd::fuzzy::Args),
+    /// Steer a driftless system between two states with SUPCI (§3.3, §4.1.7).
+    Steer(cmd::steer::Args),
 }
 
 fn main() {
@@ -47,6 +49,7 @@ fn main() {
         Command::Grasp(args) => cmd::grasp::run(&args),
         Command::Ik(args) => cmd::ik::run(&args),
         Command::Fuzzy(args) => cmd::fuzzy::run(&args),
+        Command::Steer(args) => cmd::steer::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

@@ -6,6 +6,7 @@ pub mod fuzzy;
 pub mod ik;
 pub mod lie;
 pub mod run;
+pub mod steer;
 
 use crate::error::CliError;
 

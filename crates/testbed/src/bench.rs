@@ -268,7 +268,7 @@ impl Default for SensorSpec {
         Self {
             spacing: 3.0 / 16.0,
             sensor_radius: 3.0 / 16.0,
-            gain: 5.0,
+            gain: 20.0,
             saturation: 5.0,
             noise: 0.005,
             seed: 2006,

@@ -80,6 +80,23 @@ pub enum TestbedError {
         /// Which quantity.
         what: &'static str,
     },
+    /// The safety check of a commanded trajectory failed (§5.7, appendix C.8); nothing moved.
+    #[error("safety check: {reason}; the motion was not started")]
+    Safety {
+        /// What would have been violated, and where.
+        reason: String,
+    },
+    /// A procedure could not be carried out (a planner or a model from another crate failed).
+    #[error("{procedure}: {message}")]
+    Procedure {
+        /// Which procedure.
+        procedure: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// An experiment file was malformed.
+    #[error("experiment file: {0}")]
+    Experiment(String),
 }
 
 /// Result alias for the crate.

@@ -68,6 +68,49 @@ pub struct RunLog {
     pub steps: Vec<StepRecord>,
     /// Free-form events ("dropped at step 40", "safety: …").
     pub events: Vec<String>,
+    /// What each procedure did (in order).
+    #[serde(default)]
+    pub procedures: Vec<ProcedureRecord>,
+}
+
+/// The outcome of one procedure (acquire, fixed-point motion, reconfigurable manipulation).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct ProcedureRecord {
+    /// Which procedure.
+    pub name: String,
+    /// Index of the first log step it produced.
+    pub first_step: usize,
+    /// Target amount (rad for rotations, in for translations and lifts).
+    pub target: f64,
+    /// Amount planned and executed before it stopped.
+    pub achieved: f64,
+    /// Why it stopped.
+    pub stop: String,
+    /// Axis (palm frame), when it has one.
+    pub axis: Option<[f64; 3]>,
+    /// Contact model in the constraint.
+    pub model: Option<String>,
+    /// Joint commands computed (summed over arms) before the §6.4.3 reduction.
+    pub commands_before: usize,
+    /// Commands kept by the reduction (500 counts).
+    pub commands_after: usize,
+    /// Per reconfiguration, per finger: true fingertip position minus its grasp position in the
+    /// station frame, in (§6.2.2).
+    pub return_errors: Vec<Vec<[f64; 3]>>,
+    /// Wall time of each full step (rotate, reconfigure all fingers, check slip), s.
+    pub step_wall_times: Vec<f64>,
+    /// Other notes.
+    pub notes: Vec<String>,
+}
+
+impl ProcedureRecord {
+    /// An empty record named `name`.
+    pub fn new(name: &str) -> Self {
+        Self {
+            name: name.into(),
+            ..Self::default()
+        }
+    }
 }
 
 impl RunLog {
@@ -77,6 +120,7 @@ impl RunLog {
             bench: Some(bench.clone()),
             steps: Vec::new(),
             events: Vec::new(),
+            procedures: Vec::new(),
         }
     }
 

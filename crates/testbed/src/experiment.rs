@@ -1,0 +1,199 @@
+//! Experiments as data (TOML): bench overrides, procedure settings and a list of procedures, run
+//! end to end into a [`RunLog`] and [`Metrics`].
+//!
+//! ```toml
+//! name = "table-6.1-z-rotation"
+//! description = "Fixed-point rotation about z, PCwF (Table 6.1 trial 3)"
+//! [bench]                 # laid over Bench::ball() / Bench::cube() (object.kind)
+//! object.mu = 0.8
+//! [options]               # ProcedureOptions overrides
+//! rotation_step = 0.005
+//! [[procedure]]
+//! kind = "acquire"
+//! [[procedure]]
+//! kind = "fixed_point"
+//! motion = "rotation"
+//! axis = [0, 0, 1]
+//! amount = 90.0           # degrees (rotation) or inches (translation)
+//! model = "pcwf"
+//! ```
+
+use std::time::Instant;
+
+use contact::ContactModel;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::bench::Bench;
+use crate::error::{Result, TestbedError};
+use crate::log::RunLog;
+use crate::metrics::{metrics, Metrics};
+use crate::procedures::{Loop, Motion, ProcedureOptions, Sim};
+
+/// One procedure of an experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ProcedureSpec {
+    /// Acquire and lift (Fig 5.28, appendix C.8).
+    Acquire,
+    /// Fixed-point manipulation (§6.1).
+    FixedPoint {
+        /// Rotation or translation.
+        motion: Motion,
+        /// Axis (palm frame; normalised).
+        axis: [f64; 3],
+        /// Degrees (rotation) or inches (translation).
+        amount: f64,
+        /// Contact model in the constraint (pcwf, sf, cf).
+        model: ContactModel,
+    },
+    /// Reconfigurable manipulation (§6.2): rotate a step, reconfigure, (closed) check slip.
+    Reconfigurable {
+        /// Rotation axis (palm frame).
+        axis: [f64; 3],
+        /// Target rotation, degrees.
+        target: f64,
+        /// Rotation per step, degrees (§6.4.3: 15).
+        #[serde(default = "default_step")]
+        step: f64,
+        /// Contact model in the fixed-point constraint.
+        #[serde(default = "default_model")]
+        model: ContactModel,
+        /// Open or closed loop.
+        #[serde(rename = "loop")]
+        loop_: Loop,
+    },
+    /// The slip check alone (appendix C.10).
+    CheckSlip,
+}
+
+fn default_step() -> f64 {
+    15.0
+}
+
+fn default_model() -> ContactModel {
+    ContactModel::Pcwf
+}
+
+/// An experiment file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Experiment {
+    /// Name (e.g. the table row it reproduces).
+    pub name: String,
+    /// What it is.
+    #[serde(default)]
+    pub description: String,
+    /// Bench overrides (a table laid over the object's defaults).
+    #[serde(default)]
+    pub bench: Option<toml::Table>,
+    /// Procedure settings.
+    #[serde(default)]
+    pub options: ProcedureOptions,
+    /// The procedures, in order.
+    #[serde(rename = "procedure")]
+    pub procedures: Vec<ProcedureSpec>,
+}
+
+/// What one experiment produced.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Outcome {
+    /// Experiment name.
+    pub name: String,
+    /// Metrics.
+    pub metrics: Metrics,
+    /// A procedure that could not start or failed (safety check, kinematics, …).
+    pub error: Option<String>,
+}
+
+impl Experiment {
+    /// Parse an experiment from TOML.
+    pub fn from_toml_str(text: &str) -> Result<Self> {
+        let e: Self = toml::from_str(text).map_err(|e| TestbedError::Experiment(e.to_string()))?;
+        if e.procedures.is_empty() {
+            return Err(TestbedError::Experiment(
+                "no [[procedure]] entries; expected at least one (e.g. kind = \"acquire\")".into(),
+            ));
+        }
+        e.bench()?;
+        Ok(e)
+    }
+
+    /// The bench: the overrides laid over the defaults of the object they name.
+    pub fn bench(&self) -> Result<Bench> {
+        match &self.bench {
+            None => Ok(Bench::ball()),
+            Some(t) => {
+                let text = toml::to_string(t).map_err(|e| TestbedError::Experiment(e.to_string()))?;
+                Bench::from_toml_str(&text)
+            }
+        }
+    }
+
+    /// Run it; `progress` is called after each procedure with (done, total, name). A procedure
+    /// that fails (e.g. the safety check refuses its trajectory) ends the run: the error is kept
+    /// in the outcome and in the log's events, the metrics are those of the log so far.
+    pub fn run(&self, mut progress: impl FnMut(usize, usize, &str)) -> Result<(RunLog, Outcome)> {
+        let t0 = Instant::now();
+        let bench = self.bench()?;
+        let mut sim = Sim::new(&bench, self.options.clone())?;
+        let mut error = None;
+        let total = self.procedures.len();
+        for (k, p) in self.procedures.iter().enumerate() {
+            let r = match p {
+                ProcedureSpec::Acquire => sim.acquire().map(|_| ()),
+                ProcedureSpec::FixedPoint {
+                    motion,
+                    axis,
+                    amount,
+                    model,
+                } => {
+                    let amount = match motion {
+                        Motion::Rotation => amount.to_radians(),
+                        Motion::Translation => *amount,
+                    };
+                    sim.fixed_point(*motion, &Vector3::from(*axis), amount, *model)
+                        .map(|_| ())
+                }
+                ProcedureSpec::Reconfigurable {
+                    axis,
+                    target,
+                    step,
+                    model,
+                    loop_,
+                } => sim
+                    .reconfigurable(
+                        &Vector3::from(*axis),
+                        target.to_radians(),
+                        step.to_radians(),
+                        *model,
+                        *loop_,
+                    )
+                    .map(|_| ()),
+                ProcedureSpec::CheckSlip => sim.check_slip().map(|_| ()),
+            };
+            progress(k + 1, total, &format!("{p:?}"));
+            if let Err(e) = r {
+                sim.log.events.push(format!("stopped: {e}"));
+                error = Some(e.to_string());
+                break;
+            }
+            if sim.world.dropped() {
+                break;
+            }
+        }
+        let mut m = metrics(&sim.log);
+        m.wall_time = t0.elapsed().as_secs_f64();
+        let outcome = Outcome {
+            name: self.name.clone(),
+            metrics: m,
+            error,
+        };
+        Ok((sim.log, outcome))
+    }
+}
+
+/// Read and run an experiment file's text (the library entry point the report uses).
+pub fn run_experiment(text: &str) -> Result<(RunLog, Outcome)> {
+    Experiment::from_toml_str(text)?.run(|_, _, _| {})
+}

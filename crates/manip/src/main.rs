@@ -26,6 +26,8 @@ struct Cli {
 enum Command {
     /// Run the default suite and write the report (the README's main command).
     Run(cmd::run::Args),
+    /// Run one test-bed experiment file (TOML) and print its metrics.
+    Experiment(cmd::experiment::Args),
     /// Lie brackets of a system: P. Hall basis, values, involutive closure, rank condition.
     Lie(cmd::lie::Args),
     /// Forward kinematics: the tool pose of a robot at given joints.
@@ -44,6 +46,7 @@ fn main() {
     let cli = Cli::parse();
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),
+        Command::Experiment(args) => cmd::experiment::run(&args),
         Command::Lie(args) => cmd::lie::run(&args),
         Command::Fk(args) => cmd::fk::run(&args),
         Command::Grasp(args) => cmd::grasp::run(&args),

@@ -1,7 +1,9 @@
 //! Run one experiment file and print its metrics as JSON:
 //! `cargo run -p testbed --release --example experiment -- crates/testbed/experiments/FILE.toml`
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = std::env::args().nth(1).ok_or("usage: experiment FILE.toml")?;
+    let path = std::env::args()
+        .nth(1)
+        .ok_or("usage: experiment FILE.toml")?;
     let text = std::fs::read_to_string(&path)?;
     let exp = testbed::Experiment::from_toml_str(&text)?;
     let (log, outcome) = exp.run(|k, n, what| eprintln!("[{k}/{n}] {what}"))?;
@@ -9,7 +11,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eprintln!("event: {e}");
     }
     for p in &log.procedures {
-        eprintln!("{}: achieved {:.4} of {:.4}, stop: {}", p.name, p.achieved, p.target, p.stop);
+        eprintln!(
+            "{}: achieved {:.4} of {:.4}, stop: {}",
+            p.name, p.achieved, p.target, p.stop
+        );
         for n in &p.notes {
             eprintln!("    {n}");
         }

@@ -124,7 +124,8 @@ impl Experiment {
         match &self.bench {
             None => Ok(Bench::ball()),
             Some(t) => {
-                let text = toml::to_string(t).map_err(|e| TestbedError::Experiment(e.to_string()))?;
+                let text =
+                    toml::to_string(t).map_err(|e| TestbedError::Experiment(e.to_string()))?;
                 Bench::from_toml_str(&text)
             }
         }

@@ -90,7 +90,9 @@ pub fn metrics(log: &RunLog) -> Metrics {
         }
         if p.name == "fixed-point rotation" {
             commanded += p.achieved;
-            if m.max_fixed_point_deg.map_or(true, |x| p.achieved.to_degrees() > x) {
+            if m.max_fixed_point_deg
+                .map_or(true, |x| p.achieved.to_degrees() > x)
+            {
                 m.max_fixed_point_deg = Some(p.achieved.to_degrees());
                 m.fixed_point_stop = Some(p.stop.clone());
             }

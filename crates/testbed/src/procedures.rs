@@ -26,7 +26,7 @@ use crate::arms::Arms;
 use crate::bench::{Bench, ObjectKind};
 use crate::error::{Result, TestbedError};
 use crate::log::{ProcedureRecord, RunLog};
-use crate::safety::{check_lift, check_paths, CapsuleRadii};
+use crate::safety::{check_lift, check_paths, first_violation, CapsuleRadii};
 use crate::sensors::Sensors;
 use crate::world::World;
 
@@ -56,8 +56,11 @@ pub struct ProcedureOptions {
     pub adjust: AdjustSettings,
     /// Steering settings of the reconfiguration plan.
     pub steer_tol: f64,
-    /// Passes of the iterative method (Table 6.5: 3 bracket iterations).
+    /// Most passes of the iterative method (§4.1.7).
     pub steer_passes: usize,
+    /// Critical distance of the iterative method (§4.1.7): the largest step in contact
+    /// coordinates one pass aims at. Without it one pass over a 15° reconfiguration diverges.
+    pub steer_critical_distance: Option<f64>,
     /// RK4 step of the rolling flows (time units of the unit inputs).
     pub flow_step: f64,
     /// Link capsules of the collision test.
@@ -97,7 +100,8 @@ impl Default for ProcedureOptions {
             elbow_margin: 10f64.to_radians(),
             adjust: AdjustSettings::default(),
             steer_tol: 1e-3,
-            steer_passes: 3,
+            steer_passes: 60,
+            steer_critical_distance: Some(0.01),
             flow_step: 0.005,
             capsules: CapsuleRadii::default(),
         }
@@ -191,7 +195,8 @@ impl Sim {
         }
         .map_err(|e| perr("fuzzy controller", e))?;
         let r_f = bench.fingers.first().map(|f| f.radius).unwrap_or(1.375);
-        let pair = ContactPair::sphere_sphere(r_f, bench.object.size).map_err(|e| perr("contact pair", e))?;
+        let pair = ContactPair::sphere_sphere(r_f, bench.object.size)
+            .map_err(|e| perr("contact pair", e))?;
         let n = bench.fingers.len();
         let object_believed = bench.object_pose();
         let mut sim = Self {
@@ -226,7 +231,8 @@ impl Sim {
             self.readings[i] = self.sensors.read(i, &c);
         }
         let joints = self.arms.joints();
-        self.log.record(&self.phase, &self.world, &report, &self.readings, &joints);
+        self.log
+            .record(&self.phase, &self.world, &report, &self.readings, &joints);
         Ok(())
     }
 
@@ -282,7 +288,12 @@ impl Sim {
             .collect::<Result<_>>()?;
         for &k in &idx {
             let next: Vec<[f64; 6]> = (0..self.arms.len())
-                .map(|i| paths[i].as_ref().map(|p| p[k.min(p.len() - 1)]).unwrap_or(prev[i]))
+                .map(|i| {
+                    paths[i]
+                        .as_ref()
+                        .map(|p| p[k.min(p.len() - 1)])
+                        .unwrap_or(prev[i])
+                })
                 .collect();
             let dmax = prev
                 .iter()
@@ -294,7 +305,8 @@ impl Sim {
                 let t = s as f64 / m as f64;
                 for i in 0..self.arms.len() {
                     if paths[i].is_some() {
-                        let q: [f64; 6] = std::array::from_fn(|j| prev[i][j] + t * (next[i][j] - prev[i][j]));
+                        let q: [f64; 6] =
+                            std::array::from_fn(|j| prev[i][j] + t * (next[i][j] - prev[i][j]));
                         self.arms.command(i, &q)?;
                     }
                 }
@@ -334,7 +346,8 @@ impl Sim {
         let (b, a, iters) = self.adjust_hand("acquire")?;
         before += b;
         after += a;
-        rec.notes.push(format!("fuzzy iterations per finger: {iters:?}"));
+        rec.notes
+            .push(format!("fuzzy iterations per finger: {iters:?}"));
         // Lift (appendix C.8): z + 5, refused below 6.
         let mut heights = Vec::with_capacity(n);
         let mut targets = Vec::with_capacity(n);
@@ -343,7 +356,8 @@ impl Sim {
             let local = arm.station().inverse() * arm.believed_fingertip();
             let z = local.translation.vector.z + self.options.lift;
             heights.push(z);
-            targets.push(arm.station() * Isometry3::translation(0.0, 0.0, self.options.lift) * local);
+            targets
+                .push(arm.station() * Isometry3::translation(0.0, 0.0, self.options.lift) * local);
         }
         check_lift(&heights, self.options.lift_floor)?;
         let mut paths: Paths = Vec::with_capacity(n);
@@ -356,7 +370,8 @@ impl Sim {
         after += a;
         rec.commands_before = before;
         rec.commands_after = after;
-        self.object_believed = Translation3::new(0.0, 0.0, self.options.lift) * self.bench.object_pose();
+        self.object_believed =
+            Translation3::new(0.0, 0.0, self.options.lift) * self.bench.object_pose();
         self.set_grasp()?;
         rec.stop = if self.world.dropped() {
             "dropped".into()
@@ -452,7 +467,8 @@ impl Sim {
             self.grasp_tips.push(g);
             self.grasp_true.push(arm.fingertip());
             let r_f = self.bench.fingers[i].radius;
-            let g_of_actual = self.object_believed.inverse() * g * Isometry3::translation(-r_f, 0.0, 0.0);
+            let g_of_actual =
+                self.object_believed.inverse() * g * Isometry3::translation(-r_f, 0.0, 0.0);
             // Nominal contact coordinates (Table 6.3 form: finger at u_f = v_f = 0, ψ = 0).
             let p = g_of_actual.translation.vector;
             let (u_o, v_o) = Surface::Sphere { r: r_o }
@@ -460,7 +476,8 @@ impl Sim {
                 .map_err(|e| perr("grasp", e))?;
             let a0 = [0.0, 0.0, u_o, v_o, 0.0];
             let model = self.pair.relative_pose(&a0).map_err(|e| perr("grasp", e))?;
-            self.r_c.push(model.rotation.inverse() * g_of_actual.rotation);
+            self.r_c
+                .push(model.rotation.inverse() * g_of_actual.rotation);
             self.centre_distance.push(p.norm());
             self.alpha.push(a0);
         }
@@ -471,7 +488,10 @@ impl Sim {
     /// integrated: the finger frame placed by the contact state, squeeze kept along the line of
     /// centres).
     fn pose_from_alpha(&self, i: usize, a: &[f64; 5]) -> Result<Isometry3<f64>> {
-        let g = self.pair.relative_pose(a).map_err(|e| perr("reconfigure", e))?;
+        let g = self
+            .pair
+            .relative_pose(a)
+            .map_err(|e| perr("reconfigure", e))?;
         let p = g.translation.vector;
         let p = p * (self.centre_distance[i] / p.norm().max(1e-12));
         let g_of = Isometry3::from_parts(Translation3::from(p), g.rotation * self.r_c[i]);
@@ -481,7 +501,12 @@ impl Sim {
 
     /// Contact coordinates whose finger pose is `g_pf` (palm), near `guess`: the contact point on
     /// each body from the line of centres, ψ by a scan and refinement of the orientation error.
-    fn alpha_from_pose(&self, i: usize, g_pf: &Isometry3<f64>, guess: &[f64; 5]) -> Result<[f64; 5]> {
+    fn alpha_from_pose(
+        &self,
+        i: usize,
+        g_pf: &Isometry3<f64>,
+        guess: &[f64; 5],
+    ) -> Result<[f64; 5]> {
         let r_f = self.bench.fingers[i].radius;
         let r_o = self.bench.object.size;
         let g_of = self.object_believed.inverse() * g_pf * Isometry3::translation(-r_f, 0.0, 0.0);
@@ -577,13 +602,22 @@ impl Sim {
     /// wrench bases), integrated in steps of `rotation_step` (or `path_step` for translations),
     /// with joint-limit, singularity (σ_min, elbow links 2–3 in line) and residual checks at
     /// every step. The plan stops at the first violation, the reachable part is executed.
-    pub fn fixed_point(&mut self, motion: Motion, axis: &Vector3<f64>, amount: f64, model: ContactModel) -> Result<ProcedureRecord> {
+    pub fn fixed_point(
+        &mut self,
+        motion: Motion,
+        axis: &Vector3<f64>,
+        amount: f64,
+        model: ContactModel,
+    ) -> Result<ProcedureRecord> {
         let name = match motion {
             Motion::Rotation => "fixed-point rotation",
             Motion::Translation => "fixed-point translation",
         };
         let Some(w) = Unit::try_new(*axis, 1e-12) else {
-            return Err(perr(name, format!("axis {axis:?} has zero length; expected a direction")));
+            return Err(perr(
+                name,
+                format!("axis {axis:?} has zero length; expected a direction"),
+            ));
         };
         let n = self.arms.len();
         let r_o = self.bench.object.size;
@@ -607,7 +641,9 @@ impl Sim {
         let sign = amount.signum();
         let steps = ((total / step).ceil() as usize).max(1);
         let h = total / steps as f64;
-        let mut q: Vec<[f64; 6]> = (0..n).map(|i| self.arms.arm(i).map(|a| a.joints())).collect::<Result<_>>()?;
+        let mut q: Vec<[f64; 6]> = (0..n)
+            .map(|i| self.arms.arm(i).map(|a| a.joints()))
+            .collect::<Result<_>>()?;
         let mut paths: Vec<Vec<[f64; 6]>> = q.iter().map(|x| vec![*x]).collect();
         let mut data: Vec<screw::ChainData> = (0..n)
             .map(|i| self.arms.arm(i).map(|a| a.puma().chain().data()))
@@ -628,7 +664,8 @@ impl Sim {
             for i in 0..n {
                 let arm = self.arms.arm(i)?;
                 let r_f = self.bench.fingers[i].radius;
-                let centre_f = g_po.inverse() * (arm.fingertip_at(&q[i]) * Point3::new(-r_f, 0.0, 0.0));
+                let centre_f =
+                    g_po.inverse() * (arm.fingertip_at(&q[i]) * Point3::new(-r_f, 0.0, 0.0));
                 let (u, v) = Surface::Sphere { r: r_o }
                     .inverse(&(centre_f.coords.normalize() * r_o), (0.0, 0.0))
                     .map_err(|e| perr(name, e))?;
@@ -702,7 +739,11 @@ impl Sim {
                 // IK check: the new fingertip pose must be reachable (analytic IK, §5.11).
                 let g = arm.fingertip_at(&next[i]);
                 if ik_near(arm, i, &g, &next[i]).is_err() {
-                    stop = format!("robot {} IK failed at {}", i + 1, fmt_amount(motion, reached));
+                    stop = format!(
+                        "robot {} IK failed at {}",
+                        i + 1,
+                        fmt_amount(motion, reached)
+                    );
                     break 'outer;
                 }
             }
@@ -716,7 +757,9 @@ impl Sim {
                     Translation3::identity(),
                     UnitQuaternion::from_axis_angle(&w, sign * h),
                 ),
-                Motion::Translation => Isometry3::translation(w.x * sign * h, w.y * sign * h, w.z * sign * h),
+                Motion::Translation => {
+                    Isometry3::translation(w.x * sign * h, w.y * sign * h, w.z * sign * h)
+                }
             };
             // Rotation about the centre: g_po ← (c, R_d R) ; translation: c + d.
             g_po = Isometry3::from_parts(
@@ -724,7 +767,24 @@ impl Sim {
                 d.rotation * g_po.rotation,
             );
         }
-        let paths: Paths = paths.into_iter().map(Some).collect();
+        let mut paths: Paths = paths.into_iter().map(Some).collect();
+        // The safety check (§5.7) on the whole plan: a fixed-point plan stops at its first unsafe
+        // point (the reachable, safe part is what this procedure can do).
+        if let Some((k, reason)) = first_violation(&self.arms, &paths, &self.options.capsules)? {
+            let keep = k.max(1);
+            for p in paths.iter_mut().flatten() {
+                p.truncate(keep);
+            }
+            let back = (steps_done(&paths) as f64 - 1.0).max(0.0) * h;
+            let back = back.min(reached);
+            let undo = reached - back;
+            reached = back;
+            g_po = undo_motion(motion, &w, sign, undo, &g_po);
+            stop = format!(
+                "safety check: {reason} (at {})",
+                fmt_amount(motion, reached)
+            );
+        }
         let (before, after) = self.execute(name, &paths)?;
         self.object_believed = g_po;
         if motion == Motion::Rotation {
@@ -749,23 +809,39 @@ impl Sim {
     /// Roll finger `i` back to the contact coordinates of its grasp pose on the (still) object by
     /// a SUPCI plan on the sphere-on-sphere rolling fields (Eq 5.3, Eq 3.28 with V = 0). Returns
     /// (commands before, after, steering error, stop text).
-    pub fn reconfigure_finger(&mut self, i: usize, lp: Loop) -> Result<(usize, usize, f64, String)> {
+    pub fn reconfigure_finger(
+        &mut self,
+        i: usize,
+        lp: Loop,
+    ) -> Result<(usize, usize, f64, String)> {
         let guess = self.alpha[i];
         let from = match lp {
             Loop::Open => guess,
             Loop::Closed => self.alpha_measured(i, &guess)?,
         };
         let goal = self.alpha_from_pose(i, &self.grasp_tips[i].clone(), &from)?;
-        let sys = contact::rolling::sphere_sphere_system(self.bench.fingers[i].radius, self.bench.object.size)
-            .map_err(|e| perr("reconfigure", e))?;
+        let sys = contact::rolling::sphere_sphere_system(
+            self.bench.fingers[i].radius,
+            self.bench.object.size,
+        )
+        .map_err(|e| perr("reconfigure", e))?;
         let sys = steer::lie_system::LieSystem::new(sys).map_err(|e| perr("reconfigure", e))?;
         let opts = steer::SteerOptions {
             tol: self.options.steer_tol,
             max_iter: self.options.steer_passes,
             max_len: 3,
+            critical_distance: self.options.steer_critical_distance,
             ..steer::SteerOptions::default()
         };
         let report = steer::steer(&sys, &from, &goal, &opts).map_err(|e| perr("reconfigure", e))?;
+        self.log.events.push(format!(
+            "reconfigure finger {}: from {from:.4?} to {goal:.4?}: {:?}, error {:.2e}, {} passes, {} flows",
+            i + 1,
+            report.stop,
+            report.error,
+            report.passes.len(),
+            report.passes.iter().map(|p| p.plan.word.flows.len()).sum::<usize>()
+        ));
         // Re-integrate each flow with fixed RK4 steps on contact's Eq 3.25 (dense samples).
         let mut states: Vec<[f64; 5]> = vec![from];
         let mut a = from;
@@ -788,11 +864,25 @@ impl Sim {
         let mut last = self.pose_from_alpha(i, &from)?;
         for (k, s) in states.iter().enumerate() {
             let g = self.pose_from_alpha(i, s)?;
-            let moved = (g.translation.vector - last.translation.vector).norm() + g.rotation.angle_to(&last.rotation) * 2.0;
+            let moved = (g.translation.vector - last.translation.vector).norm()
+                + g.rotation.angle_to(&last.rotation) * 2.0;
             if moved < self.options.path_step * 0.5 && k + 1 != states.len() {
                 continue;
             }
-            let q = ik_near(self.arms.arm(i)?, i, &g, &q_prev)?;
+            let arm = self.arms.arm(i)?;
+            let q = ik_near(arm, i, &g, &q_prev).map_err(|e| {
+                let local = arm.station().inverse() * g;
+                perr(
+                    "reconfigure",
+                    format!(
+                        "robot {} cannot follow the rolling plan at sample {k} of {} (contact state {s:.3?}, fingertip at {:.2?} in the station frame, finger turned {:.0}° from the station's axes): {e}",
+                        i + 1,
+                        states.len(),
+                        local.translation.vector.as_slice(),
+                        local.rotation.angle().to_degrees()
+                    ),
+                )
+            })?;
             path.push(q);
             q_prev = q;
             last = g;
@@ -814,13 +904,23 @@ impl Sim {
     /// Reconfigurable manipulation (Fig 5.29, §6.2): repeat {fixed-point rotation by `step`,
     /// reconfigure each finger, (closed loop) check slip} until `target` is reached, a rotation
     /// stops short, or the object drops.
-    pub fn reconfigurable(&mut self, axis: &Vector3<f64>, target: f64, step: f64, model: ContactModel, lp: Loop) -> Result<ProcedureRecord> {
+    pub fn reconfigurable(
+        &mut self,
+        axis: &Vector3<f64>,
+        target: f64,
+        step: f64,
+        model: ContactModel,
+        lp: Loop,
+    ) -> Result<ProcedureRecord> {
         let name = match lp {
             Loop::Open => "reconfigurable (open loop)",
             Loop::Closed => "reconfigurable (closed loop)",
         };
         if !(step.is_finite() && step > 0.0 && target.is_finite() && target > 0.0) {
-            return Err(perr(name, format!("step {step} and target {target} must be positive")));
+            return Err(perr(
+                name,
+                format!("step {step} and target {target} must be positive"),
+            ));
         }
         let mut rec = ProcedureRecord::new(name);
         rec.target = target;
@@ -856,7 +956,11 @@ impl Sim {
                         ));
                     }
                     Err(e) => {
-                        stop = format!("reconfiguration of finger {} failed at {:.1}°: {e}", i + 1, done.to_degrees());
+                        stop = format!(
+                            "reconfiguration of finger {} failed at {:.1}°: {e}",
+                            i + 1,
+                            done.to_degrees()
+                        );
                         break;
                     }
                 }
@@ -865,7 +969,10 @@ impl Sim {
                 }
             }
             if self.world.dropped() {
-                stop = format!("dropped during reconfiguration after {:.1}°", done.to_degrees());
+                stop = format!(
+                    "dropped during reconfiguration after {:.1}°",
+                    done.to_degrees()
+                );
                 break;
             }
             if stop.starts_with("reconfiguration") {
@@ -887,7 +994,10 @@ impl Sim {
                 rec.commands_before += b;
                 rec.commands_after += a;
                 if self.world.dropped() {
-                    stop = format!("dropped while checking slip after {:.1}°", done.to_degrees());
+                    stop = format!(
+                        "dropped while checking slip after {:.1}°",
+                        done.to_degrees()
+                    );
                     break;
                 }
             }
@@ -940,6 +1050,30 @@ impl SlipFinger for SimFinger<'_> {
     }
 }
 
+fn steps_done(paths: &Paths) -> usize {
+    paths.iter().flatten().map(Vec::len).max().unwrap_or(0)
+}
+
+/// Take back `undo` of a fixed-point motion from the believed object pose.
+fn undo_motion(
+    m: Motion,
+    w: &Unit<Vector3<f64>>,
+    sign: f64,
+    undo: f64,
+    g: &Isometry3<f64>,
+) -> Isometry3<f64> {
+    match m {
+        Motion::Rotation => Isometry3::from_parts(
+            g.translation,
+            UnitQuaternion::from_axis_angle(w, -sign * undo) * g.rotation,
+        ),
+        Motion::Translation => Isometry3::from_parts(
+            Translation3::from(g.translation.vector - w.into_inner() * sign * undo),
+            g.rotation,
+        ),
+    }
+}
+
 fn fmt_amount(m: Motion, x: f64) -> String {
     match m {
         Motion::Rotation => format!("{:.1}°", x.to_degrees()),
@@ -953,12 +1087,19 @@ fn unwrap(x: f64, near: f64) -> f64 {
 
 /// Interior angle at the elbow between link 2 (shoulder → elbow) and link 3 (elbow → wrist
 /// centre), rad: π when the two are in line (the elbow singularity of §6.2.1).
-pub fn elbow_angle(arm: &crate::arms::Arm, q: &[f64; 6], data: &mut screw::ChainData) -> Result<f64> {
+pub fn elbow_angle(
+    arm: &crate::arms::Arm,
+    q: &[f64; 6],
+    data: &mut screw::ChainData,
+) -> Result<f64> {
     let g = arm.puma().geometry;
-    arm.puma().chain().fk(q, data).map_err(|e| TestbedError::Kinematics {
-        arm: 0,
-        message: e.to_string(),
-    })?;
+    arm.puma()
+        .chain()
+        .fk(q, data)
+        .map_err(|e| TestbedError::Kinematics {
+            arm: 0,
+            message: e.to_string(),
+        })?;
     let at = |k: usize, p: Vector3<f64>| data.prefix[k].to_isometry() * Point3::from(p);
     let shoulder = Point3::new(0.0, 0.0, g.l0);
     let elbow = at(2, Vector3::new(g.l2, 0.0, g.l0));
@@ -972,7 +1113,12 @@ pub fn elbow_angle(arm: &crate::arms::Arm, q: &[f64; 6], data: &mut screw::Chain
     Ok(a.angle(&b))
 }
 
-fn ik_near(arm: &crate::arms::Arm, i: usize, g: &Isometry3<f64>, near: &[f64; 6]) -> Result<[f64; 6]> {
+fn ik_near(
+    arm: &crate::arms::Arm,
+    i: usize,
+    g: &Isometry3<f64>,
+    near: &[f64; 6],
+) -> Result<[f64; 6]> {
     let local = arm.station().inverse() * g;
     let sols = arm
         .puma()
@@ -991,12 +1137,16 @@ fn ik_near(arm: &crate::arms::Arm, i: usize, g: &Isometry3<f64>, near: &[f64; 6]
 }
 
 fn rk4(pair: &ContactPair, a: &[f64; 5], vel: &[f64; 6], h: f64) -> contact::Result<[f64; 5]> {
-    let add = |x: &[f64; 5], k: &[f64; 5], s: f64| -> [f64; 5] { std::array::from_fn(|j| x[j] + s * k[j]) };
+    let add = |x: &[f64; 5], k: &[f64; 5], s: f64| -> [f64; 5] {
+        std::array::from_fn(|j| x[j] + s * k[j])
+    };
     let k1 = pair.rates(a, vel)?;
     let k2 = pair.rates(&add(a, &k1, h / 2.0), vel)?;
     let k3 = pair.rates(&add(a, &k2, h / 2.0), vel)?;
     let k4 = pair.rates(&add(a, &k3, h), vel)?;
-    Ok(std::array::from_fn(|j| a[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])))
+    Ok(std::array::from_fn(|j| {
+        a[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+    }))
 }
 
 /// Pad paths to one length (the shorter ones hold their last point), so arms move together.

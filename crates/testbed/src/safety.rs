@@ -38,7 +38,12 @@ impl Default for CapsuleRadii {
 }
 
 /// The three link segments of arm `i` at joints `q`, in the palm frame.
-pub fn arm_segments(arms: &Arms, i: usize, q: &[f64; 6], data: &mut ChainData) -> Result<[[Point3<f64>; 2]; 3]> {
+pub fn arm_segments(
+    arms: &Arms,
+    i: usize,
+    q: &[f64; 6],
+    data: &mut ChainData,
+) -> Result<[[Point3<f64>; 2]; 3]> {
     let arm = arms.arm(i)?;
     let g = arm.puma().geometry;
     let chain = arm.puma().chain();
@@ -58,7 +63,12 @@ pub fn arm_segments(arms: &Arms, i: usize, q: &[f64; 6], data: &mut ChainData) -
 }
 
 /// Shortest distance between segments [p0, p1] and [q0, q1].
-pub fn segment_distance(p0: &Point3<f64>, p1: &Point3<f64>, q0: &Point3<f64>, q1: &Point3<f64>) -> f64 {
+pub fn segment_distance(
+    p0: &Point3<f64>,
+    p1: &Point3<f64>,
+    q0: &Point3<f64>,
+    q1: &Point3<f64>,
+) -> f64 {
     let d1 = p1 - p0;
     let d2 = q1 - q0;
     let r = p0 - q0;
@@ -103,7 +113,23 @@ pub fn segment_distance(p0: &Point3<f64>, p1: &Point3<f64>, q0: &Point3<f64>, q1
 /// Check per-arm joint paths before they are executed (`paths[i]` = None: arm i holds still at
 /// its current joints; all given paths have the same length). Errors name the first violation:
 /// the point index, the arm (1-based, as in the dissertation) and the joint or the link pair.
-pub fn check_paths(arms: &Arms, paths: &[Option<Vec<[f64; 6]>>], radii: &CapsuleRadii) -> Result<()> {
+pub fn check_paths(
+    arms: &Arms,
+    paths: &[Option<Vec<[f64; 6]>>],
+    radii: &CapsuleRadii,
+) -> Result<()> {
+    match first_violation(arms, paths, radii)? {
+        None => Ok(()),
+        Some((_, reason)) => Err(TestbedError::Safety { reason }),
+    }
+}
+
+/// The first violation of [`check_paths`]: the point index and the reason (None: safe).
+pub fn first_violation(
+    arms: &Arms,
+    paths: &[Option<Vec<[f64; 6]>>],
+    radii: &CapsuleRadii,
+) -> Result<Option<(usize, String)>> {
     let n = arms.len();
     let len = paths.iter().flatten().map(Vec::len).max().unwrap_or(0);
     let mut data: Vec<ChainData> = (0..n)
@@ -116,16 +142,14 @@ pub fn check_paths(arms: &Arms, paths: &[Option<Vec<[f64; 6]>>], radii: &Capsule
         for (k, q) in p.iter().enumerate() {
             for j in 0..6 {
                 if !q[j].is_finite() || q[j] < lim.lower[j] - 1e-9 || q[j] > lim.upper[j] + 1e-9 {
-                    return Err(TestbedError::Safety {
-                        reason: format!(
+                    return Ok(Some((k, format!(
                             "point {k}: robot {} joint {} at {:.1}° is outside its limits [{:.0}°, {:.0}°]",
                             i + 1,
                             j + 1,
                             q[j].to_degrees(),
                             lim.lower[j].to_degrees(),
                             lim.upper[j].to_degrees()
-                        ),
-                    });
+                        ))));
                 }
             }
         }
@@ -133,13 +157,19 @@ pub fn check_paths(arms: &Arms, paths: &[Option<Vec<[f64; 6]>>], radii: &Capsule
     // Neighbouring arms' capsules.
     let rad = [radii.upper, radii.forearm, radii.finger];
     let names = ["upper arm", "forearm", "finger"];
-    let still: Vec<[f64; 6]> = (0..n).map(|i| arms.arm(i).map(|a| a.joints())).collect::<Result<_>>()?;
-    let stride = 1.max(len / 400);
+    let still: Vec<[f64; 6]> = (0..n)
+        .map(|i| arms.arm(i).map(|a| a.joints()))
+        .collect::<Result<_>>()?;
+    let stride = 1;
     let mut k = 0;
     while k < len.max(1) {
         let mut segs = Vec::with_capacity(n);
         for i in 0..n {
-            let q = paths[i].as_ref().and_then(|p| p.get(k.min(p.len().saturating_sub(1)))).copied().unwrap_or(still[i]);
+            let q = paths[i]
+                .as_ref()
+                .and_then(|p| p.get(k.min(p.len().saturating_sub(1))))
+                .copied()
+                .unwrap_or(still[i]);
             segs.push(arm_segments(arms, i, &q, &mut data[i])?);
         }
         for i in 0..n {
@@ -151,16 +181,14 @@ pub fn check_paths(arms: &Arms, paths: &[Option<Vec<[f64; 6]>>], radii: &Capsule
                 for (b, sb) in segs[j].iter().enumerate() {
                     let d = segment_distance(&sa[0], &sa[1], &sb[0], &sb[1]);
                     if d < rad[a] + rad[b] {
-                        return Err(TestbedError::Safety {
-                            reason: format!(
+                        return Ok(Some((k, format!(
                                 "point {k}: robot {} {} and robot {} {} would collide ({d:.2} in apart, capsules need {:.2} in)",
                                 i + 1,
                                 names[a],
                                 j + 1,
                                 names[b],
                                 rad[a] + rad[b]
-                            ),
-                        });
+                            ))));
                     }
                 }
             }
@@ -173,7 +201,7 @@ pub fn check_paths(arms: &Arms, paths: &[Option<Vec<[f64; 6]>>], radii: &Capsule
             break;
         }
     }
-    Ok(())
+    Ok(None)
 }
 
 /// The lift floor of appendix C.8: a lift whose fingertip height (station frame) would end

@@ -1,8 +1,9 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(&Args)`.
 
+pub mod experiment;
 pub mod fk;
-pub mod grasp;
 pub mod fuzzy;
+pub mod grasp;
 pub mod ik;
 pub mod lie;
 pub mod run;

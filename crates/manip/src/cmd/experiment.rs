@@ -1,0 +1,111 @@
+//! `manip experiment FILE [--json] [--log FILE.json]`: run one test-bed experiment (a TOML file:
+//! bench overrides, procedure settings, procedures; see `testbed::experiment`) and print its
+//! metrics. A progress bar (one tick per procedure) shows on stderr when it is a terminal.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use crate::error::CliError;
+
+/// Arguments of `manip experiment`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The experiment file (TOML), e.g. crates/testbed/experiments/table-6.1-z-rotation.toml.
+    pub file: PathBuf,
+    /// Print one JSON document: {"name", "metrics": {...}, "error", "procedures": [...], "events"}.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the whole run log (every step) as JSON to this file.
+    #[arg(long, value_name = "FILE.json")]
+    pub log: Option<PathBuf>,
+}
+
+/// Run `manip experiment`.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let text = std::fs::read_to_string(&args.file)
+        .map_err(|e| CliError::input(format!("cannot read '{}': {e}", args.file.display())))?;
+    let exp = testbed::Experiment::from_toml_str(&text)
+        .map_err(|e| CliError::input(format!("{}: {e}", args.file.display())))?;
+    let bar = if std::io::stderr().is_terminal() {
+        let b = indicatif::ProgressBar::new(exp.procedures.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b.enable_steady_tick(std::time::Duration::from_millis(200));
+        Some(b)
+    } else {
+        None
+    };
+    let (log, outcome) = exp
+        .run(|k, _, what| {
+            if let Some(b) = &bar {
+                b.set_position(k as u64);
+                b.set_message(what.chars().take(40).collect::<String>());
+            }
+        })
+        .map_err(CliError::internal)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    if let Some(path) = &args.log {
+        let s = log.to_json().map_err(CliError::internal)?;
+        std::fs::write(path, s)
+            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", path.display())))?;
+    }
+    let events: Vec<&String> = log
+        .events
+        .iter()
+        .filter(|e| !e.contains(" round "))
+        .collect();
+    if args.json {
+        let v = serde_json::json!({
+            "name": outcome.name,
+            "metrics": outcome.metrics,
+            "error": outcome.error,
+            "procedures": log.procedures,
+            "events": events,
+        });
+        return crate::cmd::print_json(&v);
+    }
+    let m = &outcome.metrics;
+    println!("experiment {}", outcome.name);
+    for p in &log.procedures {
+        println!("  {}: {}", p.name, p.stop);
+    }
+    println!(
+        "  achieved rotation   {:.2}° (commanded {:.2}°)",
+        m.achieved_rotation_deg, m.commanded_rotation_deg
+    );
+    if let Some(e) = m.axis_error_deg {
+        println!("  axis error          {e:.3}°");
+    }
+    println!("  translation         {:.3?} in", m.translation);
+    match (&m.drop_time, &m.drop_phase) {
+        (Some(t), Some(p)) => println!("  dropped             at {t:.1} s (simulated), during {p}"),
+        _ => println!("  dropped             no"),
+    }
+    if let (Some(x), Some(s)) = (m.max_fixed_point_deg, &m.fixed_point_stop) {
+        println!("  largest fixed-point {x:.1}° ({s})");
+    }
+    if let Some(r) = &m.return_error {
+        println!("  finger return error {r:.3?} in (station frames)");
+    }
+    println!(
+        "  commands            {} → {} after the 500-count reduction",
+        m.commands_before, m.commands_after
+    );
+    println!(
+        "  time                {:.1} s simulated, {:.2} s wall",
+        m.simulated_time, m.wall_time
+    );
+    if !m.step_wall_times.is_empty() {
+        println!("  wall time per step  {:.2?} s", m.step_wall_times);
+    }
+    if let Some(e) = &outcome.error {
+        println!("  stopped             {e}");
+    }
+    Ok(())
+}

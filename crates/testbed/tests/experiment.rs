@@ -1,0 +1,64 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! Experiment files: every shipped file parses; a short one runs end to end.
+
+use testbed::{run_experiment, Experiment, TestbedError};
+
+#[test]
+fn every_shipped_experiment_parses() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().and_then(|x| x.to_str()) == Some("toml") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            let exp =
+                Experiment::from_toml_str(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            exp.bench().unwrap();
+            n += 1;
+        }
+    }
+    assert!(n >= 6);
+}
+
+#[test]
+fn a_short_experiment_runs_to_metrics() {
+    let text = r#"
+name = "short"
+[bench.object]
+mu = 0.8
+[[procedure]]
+kind = "acquire"
+[[procedure]]
+kind = "fixed_point"
+motion = "translation"
+axis = [0.0, 1.0, 0.0]
+amount = 1.0
+model = "pcwf"
+"#;
+    let (log, out) = run_experiment(text).unwrap();
+    assert!(out.error.is_none(), "{:?}", out.error);
+    assert_eq!(log.procedures.len(), 2);
+    let t = out.metrics.translation;
+    assert!((t[1] - 1.0).abs() < 0.1, "{t:?}");
+    assert!(!out.metrics.dropped);
+    assert!(out.metrics.simulated_time > 0.0 && out.metrics.wall_time > 0.0);
+}
+
+#[test]
+fn bad_experiments_are_refused_with_the_reason() {
+    assert!(matches!(
+        Experiment::from_toml_str("name = \"x\"\nprocedure = []\n"),
+        Err(TestbedError::Experiment(_))
+    ));
+    let e =
+        Experiment::from_toml_str("name = \"x\"\n[[procedure]]\nkind = \"dance\"\n").unwrap_err();
+    assert!(
+        e.to_string().contains("dance") || e.to_string().contains("variant"),
+        "{e}"
+    );
+    let e = Experiment::from_toml_str(
+        "name = \"x\"\n[bench.object]\nmass = -1.0\n[[procedure]]\nkind = \"acquire\"\n",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("object.mass"), "{e}");
+}

@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! Experiment files: every shipped file parses; a short one runs end to end.
 
 use testbed::{run_experiment, Experiment, TestbedError};

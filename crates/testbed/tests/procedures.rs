@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! The procedures end to end on the simulated bench (short versions; the long runs are the
 //! experiment files, `manip experiment`).
 

@@ -1,4 +1,4 @@
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! The safety check: exact segment distances, joint limits, the lift floor, neighbouring arms.
 
 use nalgebra::Point3;

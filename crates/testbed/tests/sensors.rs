@@ -43,7 +43,9 @@ fn offsets_are_the_spec_grid_with_the_fourth_du_negative() {
 
 #[test]
 fn quantisation_step_is_20_over_65536_volts_and_negatives_clip_to_zero() {
-    let m = SensorModel::new(&quiet()).unwrap();
+    let mut spec = quiet();
+    spec.gain = 5.0; // keep every test force below saturation
+    let m = SensorModel::new(&spec).unwrap();
     assert_eq!(m.adc_step(), 20.0 / 65536.0);
     for f in [0.001, 0.0123, 0.1, 0.37] {
         let v = m.volts(f, 0.0);

@@ -97,6 +97,10 @@ pub struct ProcedureRecord {
     /// Per reconfiguration, per finger: true fingertip position minus its grasp position in the
     /// station frame, in (§6.2.2).
     pub return_errors: Vec<Vec<[f64; 3]>>,
+    /// Per reconfiguration, per finger: arc length (in) on the object between the true contact
+    /// and the contact the rolling plan aimed at (None: the finger is off the object).
+    #[serde(default)]
+    pub contact_errors: Vec<Vec<Option<f64>>>,
     /// Wall time of each full step (rotate, reconfigure all fingers, check slip), s.
     pub step_wall_times: Vec<f64>,
     /// Other notes.

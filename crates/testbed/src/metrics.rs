@@ -36,6 +36,9 @@ pub struct Metrics {
     pub stops: Vec<String>,
     /// Finger return error after the last reconfiguration, per finger (station frame, in).
     pub return_error: Option<Vec<[f64; 3]>>,
+    /// Contact error after the last reconfiguration, per finger: arc length on the object between
+    /// the true contact and the planned one, in (None: off the object).
+    pub contact_error: Option<Vec<Option<f64>>>,
     /// Joint commands before the reduction (all procedures).
     pub commands_before: usize,
     /// After the reduction.
@@ -96,6 +99,9 @@ pub fn metrics(log: &RunLog) -> Metrics {
                 m.max_fixed_point_deg = Some(p.achieved.to_degrees());
                 m.fixed_point_stop = Some(p.stop.clone());
             }
+        }
+        if let Some(last) = p.contact_errors.last() {
+            m.contact_error = Some(last.clone());
         }
         if let Some(last) = p.return_errors.last() {
             m.return_error = Some(last.clone());

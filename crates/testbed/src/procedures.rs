@@ -163,6 +163,8 @@ pub struct Sim {
     /// Distance between object and fingertip centres at the grasp (the squeeze).
     centre_distance: Vec<f64>,
     phase: String,
+    /// The goal contact coordinates of each finger's last reconfiguration.
+    goals: Vec<Option<[f64; 5]>>,
     /// Total rotation commanded so far (rad) and its axis.
     pub commanded_rotation: f64,
 }
@@ -217,6 +219,7 @@ impl Sim {
             r_c: Vec::new(),
             centre_distance: Vec::new(),
             phase: "start".into(),
+            goals: vec![None; n],
             commanded_rotation: 0.0,
         };
         sim.step_world()?;
@@ -891,6 +894,9 @@ impl Sim {
         paths[i] = Some(path);
         let (b, af) = self.execute(&format!("reconfigure finger {}", i + 1), &paths)?;
         self.alpha[i] = a;
+        if let Some(g) = self.goals.get_mut(i) {
+            *g = Some(goal);
+        }
         let stop = format!("{:?}", report.stop);
         Ok((b, af, report.error, stop))
     }
@@ -989,6 +995,28 @@ impl Sim {
                 errs.push([d.x, d.y, d.z]);
             }
             rec.return_errors.push(errs);
+            // Where each finger really touches the ball against where the plan put it: arc
+            // length on the ball between the true contact and the goal (u_o, v_o), in.
+            let r_o = self.bench.object.size;
+            let pose = self.world.object_pose();
+            let mut ce = Vec::new();
+            for i in 0..self.arms.len() {
+                let c = self.world.contacts()[i];
+                let e = match (c.active, self.goals.get(i).copied().flatten()) {
+                    (true, Some(g)) => {
+                        let p = (pose.inverse() * Point3::from(c.point)).coords;
+                        let q = Vector3::new(
+                            g[2].cos() * g[3].cos(),
+                            g[2].cos() * g[3].sin(),
+                            g[2].sin(),
+                        );
+                        p.angle(&q) * r_o
+                    }
+                    _ => f64::NAN,
+                };
+                ce.push(if e.is_finite() { Some(e) } else { None });
+            }
+            rec.contact_errors.push(ce);
             if lp == Loop::Closed {
                 let (b, a) = self.check_slip()?;
                 rec.commands_before += b;

@@ -1,5 +1,6 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(&Args)`.
 
+pub mod experiment;
 pub mod fk;
 pub mod fuzzy;
 pub mod grasp;

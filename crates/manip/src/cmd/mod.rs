@@ -12,10 +12,19 @@ pub mod steer;
 use crate::error::CliError;
 
 /// Print one JSON document on stdout (the `--json` contract).
+///
+/// A reader that closes the pipe early (`manip … --json | head`) is not an error: the rest of
+/// the document is dropped quietly instead of panicking as `println!` would.
 pub fn print_json(value: &serde_json::Value) -> Result<(), CliError> {
+    use std::io::Write as _;
     let s = serde_json::to_string_pretty(value).map_err(CliError::internal)?;
-    println!("{s}");
-    Ok(())
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{s}").and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(CliError::internal(format!("writing to stdout: {e}")))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Parse a comma-separated list of numbers, naming the argument in the error.

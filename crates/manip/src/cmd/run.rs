@@ -32,12 +32,16 @@ type Step = (&'static str, fn(&SuiteOptions) -> Result<Section, CliError>);
 
 /// The default suite, in report order.
 fn suite() -> Vec<Step> {
-    use crate::suite::{fuzzy, kinematics, steering};
+    use crate::suite::{fuzzy, kinematics, steering, testbed};
     vec![
         ("car paths (Figs 4.4-4.6)", steering::car_paths),
         ("sphere on a plane (Figs 4.8-4.10)", steering::sphere_plane),
         ("fuzzy controller (Fig 5.8)", fuzzy::slip_controllers),
         ("PUMA circle (Fig 5.23)", kinematics::puma_circle),
+        (
+            "bench manipulation (Tables 6.1, 6.4)",
+            testbed::manipulation,
+        ),
     ]
 }
 
@@ -56,6 +60,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         report.sections.push(step(&opts)?);
         bar.inc(1);
     }
+    bar.set_message("replay of one run");
+    report.replay = Some(crate::suite::testbed::replay(&opts)?);
     bar.finish_and_clear();
     report.write(&args.out)?;
     if args.json {

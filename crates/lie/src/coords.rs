@@ -465,34 +465,32 @@ impl PHallCoords {
 
     /// Writes `Q(h)` (Eq 3.7, `ḣ = Q(h) v`) row-major into `out` (`s × s`), without allocating.
     pub fn q_matrix(&self, h: &[f64], out: &mut [f64]) -> Result<(), LieError> {
-        let s = self.len();
-        self.check_finite("h", h)?;
-        if out.len() != s * s {
-            return Err(LieError::LengthMismatch {
-                what: "Q(h) output (row-major s×s)".to_string(),
-                got: out.len(),
-                expected: s * s,
-            });
-        }
-        out.iter_mut().for_each(|x| *x = 0.0);
-        for t in &self.terms {
-            let mut p = t.coeff;
-            for &v in &self.vars[t.vstart as usize..t.vend as usize] {
-                p *= h[v as usize];
-            }
-            out[t.row as usize * s + t.col as usize] += p;
-        }
-        Ok(())
+        self.fill_q(h, out, "Q(h) output (row-major s×s)", |row, col, s| {
+            row * s + col
+        })
     }
 
     /// As [`q_matrix`](Self::q_matrix) but column-major (the storage order of nalgebra's
     /// `DMatrix`, so `pc.q_matrix_col_major(h, m.as_mut_slice())` fills an `s × s` `DMatrix`).
     pub fn q_matrix_col_major(&self, h: &[f64], out: &mut [f64]) -> Result<(), LieError> {
+        self.fill_q(h, out, "Q(h) output (column-major s×s)", |row, col, s| {
+            col * s + row
+        })
+    }
+
+    /// Evaluate the compiled Q(h) terms into `out`, placing entry (row, col) at `index(row, col, s)`.
+    fn fill_q(
+        &self,
+        h: &[f64],
+        out: &mut [f64],
+        what: &str,
+        index: impl Fn(usize, usize, usize) -> usize,
+    ) -> Result<(), LieError> {
         let s = self.len();
         self.check_finite("h", h)?;
         if out.len() != s * s {
             return Err(LieError::LengthMismatch {
-                what: "Q(h) output (column-major s×s)".to_string(),
+                what: what.to_string(),
                 got: out.len(),
                 expected: s * s,
             });
@@ -503,7 +501,7 @@ impl PHallCoords {
             for &v in &self.vars[t.vstart as usize..t.vend as usize] {
                 p *= h[v as usize];
             }
-            out[t.col as usize * s + t.row as usize] += p;
+            out[index(t.row as usize, t.col as usize, s)] += p;
         }
         Ok(())
     }

@@ -6,7 +6,7 @@ use crate::defuzz::Defuzzifier;
 use crate::engine::{Engine, InputVariable, OutputVariable};
 use crate::error::{FuzzyError, Result};
 use crate::norm::{SNorm, TNorm};
-use crate::rule::{Activation, Rule, RuleBlock, Vocabulary};
+use crate::rule::{Activation, Rule, RuleBlock};
 use crate::term::Term;
 
 /// Labels of the five sets, appendix C.11: LN, N, Z, P, LP.
@@ -99,20 +99,8 @@ pub fn slip_controller(
         weight: force_weight,
     };
     let outputs = vec![out];
-    let mut rules = Vec::with_capacity(25);
-    {
-        let vi: Vec<(&str, &[Term])> = inputs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        let vo: Vec<(&str, &[Term])> = outputs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        let vocab = Vocabulary {
-            inputs: &vi,
-            outputs: &vo,
-        };
+    let rules = crate::engine::with_vocabulary(&inputs, &outputs, |vocab| {
+        let mut rules = Vec::with_capacity(25);
         // appendix C.11 order: x outer, force inner
         for xi in 0..5 {
             for (fi, row) in SLIP_RULES.iter().enumerate() {
@@ -120,10 +108,11 @@ pub fn slip_controller(
                     "if force is {} and x is {} then dx is {}",
                     FIVE_SET_NAMES[fi], FIVE_SET_NAMES[xi], FIVE_SET_NAMES[row[xi]]
                 );
-                rules.push(Rule::parse(&text, &vocab).map_err(|(_, m)| FuzzyError::Invalid(m))?);
+                rules.push(Rule::parse(&text, vocab).map_err(|(_, m)| FuzzyError::Invalid(m))?);
             }
         }
-    }
+        Ok::<_, FuzzyError>(rules)
+    })?;
     let block = RuleBlock {
         name: "slip".into(),
         description: String::new(),

@@ -579,20 +579,7 @@ impl Engine {
 
     /// The names the rules refer to.
     pub fn with_vocabulary<R>(&self, f: impl FnOnce(&Vocabulary<'_>) -> R) -> R {
-        let ins: Vec<(&str, &[Term])> = self
-            .inputs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        let outs: Vec<(&str, &[Term])> = self
-            .outputs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        f(&Vocabulary {
-            inputs: &ins,
-            outputs: &outs,
-        })
+        with_vocabulary(&self.inputs, &self.outputs, f)
     }
 
     /// A scratch sized for this controller.
@@ -892,4 +879,25 @@ impl Engine {
         });
         out
     }
+}
+
+/// Call `f` with the vocabulary (variable names and their terms) of these variables: what
+/// [`Rule::parse`](crate::rule::Rule::parse) resolves rule text against.
+pub fn with_vocabulary<R>(
+    inputs: &[InputVariable],
+    outputs: &[OutputVariable],
+    f: impl FnOnce(&Vocabulary<'_>) -> R,
+) -> R {
+    let ins: Vec<(&str, &[Term])> = inputs
+        .iter()
+        .map(|v| (v.name.as_str(), v.terms.as_slice()))
+        .collect();
+    let outs: Vec<(&str, &[Term])> = outputs
+        .iter()
+        .map(|v| (v.name.as_str(), v.terms.as_slice()))
+        .collect();
+    f(&Vocabulary {
+        inputs: &ins,
+        outputs: &outs,
+    })
 }

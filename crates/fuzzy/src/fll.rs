@@ -18,7 +18,7 @@ use crate::defuzz::Defuzzifier;
 use crate::engine::{Engine, InputVariable, OutputVariable};
 use crate::error::{FuzzyError, Result};
 use crate::norm::{SNorm, TNorm};
-use crate::rule::{Activation, Rule, RuleBlock, Vocabulary};
+use crate::rule::{Activation, Rule, RuleBlock};
 use crate::term::{Shape, Term};
 use std::fmt::Write as _;
 
@@ -552,27 +552,16 @@ pub fn read(text: &str) -> Result<Engine> {
         outs.push(var);
     }
     let ins: Vec<InputVariable> = inputs.into_iter().map(|v| v.0).collect();
-    {
-        let vi: Vec<(&str, &[Term])> = ins
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        let vo: Vec<(&str, &[Term])> = outs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        let vocab = Vocabulary {
-            inputs: &vi,
-            outputs: &vo,
-        };
+    crate::engine::with_vocabulary(&ins, &outs, |vocab| {
         for r in rules {
             let rule =
-                Rule::parse(&r.text, &vocab).map_err(|(off, m)| err(r.line, r.col + off, m))?;
+                Rule::parse(&r.text, vocab).map_err(|(off, m)| err(r.line, r.col + off, m))?;
             if let Some(b) = blocks.get_mut(r.block) {
                 b.rules.push(rule);
             }
         }
-    }
+        Ok(())
+    })?;
     if !seen_engine {
         return Err(err(1, 1, "no 'Engine:' line"));
     }

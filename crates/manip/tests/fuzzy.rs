@@ -103,14 +103,7 @@ fn bad_input_exits_2() {
             "x=29",
         ],
     ] {
-        let o = manip(&args);
-        assert_eq!(
-            o.status.code(),
-            Some(2),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        assert!(o.stdout.is_empty());
+        common::assert_bad_input(&args);
     }
     let dir = std::env::temp_dir().join(format!("manip-fuzzy-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

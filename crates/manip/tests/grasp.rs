@@ -92,13 +92,6 @@ fn bad_input_exits_2() {
             "-1",
         ][..],
     ] {
-        let o = manip(args);
-        assert_eq!(
-            o.status.code(),
-            Some(2),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        assert!(o.stdout.is_empty());
+        common::assert_bad_input(args);
     }
 }

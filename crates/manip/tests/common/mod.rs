@@ -164,3 +164,15 @@ pub fn manip(args: &[&str]) -> std::process::Output {
         .output()
         .unwrap()
 }
+
+/// Bad input: `manip args` exits with 2, says why on stderr and prints nothing on stdout.
+pub fn assert_bad_input(args: &[&str]) {
+    let o = manip(args);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(o.stdout.is_empty());
+}

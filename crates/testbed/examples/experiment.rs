@@ -1,5 +1,5 @@
 //! Run one experiment file and print its metrics as JSON:
-//! `cargo run -p testbed --release --example experiment -- crates/testbed/experiments/FILE.toml`
+//! `cargo run -p testbed --release --example experiment -- examples/FILE.toml`
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args()
         .nth(1)

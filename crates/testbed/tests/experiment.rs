@@ -5,7 +5,7 @@ use testbed::{run_experiment, Experiment, TestbedError};
 
 #[test]
 fn every_shipped_experiment_parses() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let mut n = 0;
     for e in std::fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();

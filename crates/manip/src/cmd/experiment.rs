@@ -10,7 +10,7 @@ use crate::error::CliError;
 /// Arguments of `manip experiment`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The experiment file (TOML), e.g. crates/testbed/experiments/table-6.1-z-rotation.toml.
+    /// The experiment file (TOML), e.g. examples/table-6.1-z-rotation.toml.
     pub file: PathBuf,
     /// Print one JSON document: {"name", "metrics": {...}, "error", "procedures": [...], "events"}.
     #[arg(long)]

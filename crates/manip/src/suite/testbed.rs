@@ -16,7 +16,7 @@ struct Row {
 }
 
 fn rows(quick: bool) -> Vec<Row> {
-    let z = include_str!("../../../testbed/experiments/table-6.1-z-rotation.toml");
+    let z = include_str!("../../../../examples/table-6.1-z-rotation.toml");
     let mut v = vec![
         Row {
             label: "fixed point, z rotation to 90°, PCwF",
@@ -30,24 +30,24 @@ fn rows(quick: bool) -> Vec<Row> {
         },
         Row {
             label: "fixed point, x rotation, SF",
-            text: include_str!("../../../testbed/experiments/table-6.1-x-rotation-sf.toml").into(),
+            text: include_str!("../../../../examples/table-6.1-x-rotation-sf.toml").into(),
             dissertation: "45°",
         },
         Row {
             label: "fixed point, x rotation, CF",
-            text: include_str!("../../../testbed/experiments/table-6.1-x-rotation-cf.toml").into(),
+            text: include_str!("../../../../examples/table-6.1-x-rotation-cf.toml").into(),
             dissertation: "53°",
         },
         Row {
             label: "fixed point, y translation 6 in",
-            text: include_str!("../../../testbed/experiments/table-6.1-y-translation.toml").into(),
+            text: include_str!("../../../../examples/table-6.1-y-translation.toml").into(),
             dissertation: "5 in held; 6 in dropped the ball",
         },
     ];
     if !quick {
         v.push(Row {
             label: "reconfigurable z rotation to 90°, 15° steps, open loop",
-            text: include_str!("../../../testbed/experiments/table-6.4-open-loop-z.toml").into(),
+            text: include_str!("../../../../examples/table-6.4-open-loop-z.toml").into(),
             dissertation: "at most 60°, once, not repeatable",
         });
     }
@@ -153,7 +153,7 @@ fn arm_points(
 
 /// The replay of the fixed-point z rotation to 90°, at most 240 frames.
 pub fn replay(_opts: &SuiteOptions) -> Result<Replay, CliError> {
-    let z = include_str!("../../../testbed/experiments/table-6.1-z-rotation.toml");
+    let z = include_str!("../../../../examples/table-6.1-z-rotation.toml");
     let (log, _) = run(z)?;
     let bench = log
         .bench

@@ -4,7 +4,9 @@
 //! look is the same everywhere and no caller writes SVG by hand.
 
 use crate::error::CliError;
+use plotters::coord::Shift;
 use plotters::prelude::*;
+use std::path::Path;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -99,7 +101,7 @@ fn color(i: usize) -> RGBColor {
 type Span = (f64, f64);
 
 /// The data range of all series, padded by 5 % (and widened to square cells if asked).
-fn bounds(plot: &Plot) -> Result<(Span, Span), CliError> {
+fn bounds(plot: &Plot, (w, h): (u32, u32)) -> Result<(Span, Span), CliError> {
     let mut it = plot.series.iter().flat_map(|s| s.points.iter().copied());
     let first = it
         .next()
@@ -124,8 +126,11 @@ fn bounds(plot: &Plot) -> Result<(Span, Span), CliError> {
     let (mut x0, mut x1) = pad(x0, x1);
     let (mut y0, mut y1) = pad(y0, y1);
     if plot.equal_aspect {
-        // The drawing area is roughly WIDTH-70 by HEIGHT-80 pixels.
-        let (pw, ph) = (f64::from(WIDTH - 70), f64::from(HEIGHT - 80));
+        // The plotting area is roughly the drawing area less 70 by 80 pixels of labels.
+        let (pw, ph) = (
+            f64::from(w.saturating_sub(70).max(1)),
+            f64::from(h.saturating_sub(80).max(1)),
+        );
         let scale = ((x1 - x0) / pw).max((y1 - y0) / ph);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         x0 = cx - 0.5 * scale * pw;
@@ -138,69 +143,259 @@ fn bounds(plot: &Plot) -> Result<(Span, Span), CliError> {
 
 /// Render the plot to an SVG document.
 pub fn render(plot: &Plot) -> Result<String, CliError> {
-    let ((x0, x1), (y0, y1)) = bounds(plot)?;
     let mut svg = String::new();
-    let draw_err = |e: &dyn std::fmt::Display| {
-        CliError::internal(format!("drawing plot '{}': {e}", plot.title))
-    };
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| draw_err(&e))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&plot.title, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(52)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| draw_err(&e))?;
+        root.fill(&WHITE).map_err(|e| draw_err(&plot.title, &e))?;
+        draw_plot(&root, plot, 18)?;
+        root.present().map_err(|e| draw_err(&plot.title, &e))?;
+    }
+    Ok(svg)
+}
+
+fn draw_err(title: &str, e: &dyn std::fmt::Display) -> CliError {
+    CliError::internal(format!("drawing plot '{title}': {e}"))
+}
+
+/// Draw one plot into a drawing area (the whole figure, or one panel of a [`Figure`]).
+/// Series without points are not drawn, not even in the legend.
+fn draw_plot<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    plot: &Plot,
+    caption: u32,
+) -> Result<(), CliError> {
+    let (w, h) = area.dim_in_pixel();
+    let ((x0, x1), (y0, y1)) = bounds(plot, (w, h))?;
+    let err = |e: &dyn std::fmt::Display| draw_err(&plot.title, e);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&plot.title, ("sans-serif", caption))
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(52)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc(&plot.x_label)
+        .y_desc(&plot.y_label)
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let mut any_label = false;
+    for s in plot.series.iter().filter(|s| !s.points.is_empty()) {
+        let c = color(s.color);
+        match s.kind {
+            Kind::Line => {
+                any_label = true;
+                chart
+                    .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
+                    .map_err(|e| err(&e))?
+                    .label(s.label.clone())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+                    });
+            }
+            Kind::Outline => {
+                chart
+                    .draw_series(LineSeries::new(s.points.iter().copied(), c.mix(0.6)))
+                    .map_err(|e| err(&e))?;
+            }
+            Kind::Points => {
+                any_label = true;
+                chart
+                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                    .map_err(|e| err(&e))?
+                    .label(s.label.clone())
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+            }
+        }
+    }
+    if any_label {
+        // The legend box is a white-filled rectangle: [`data_points`] stops counting there.
         chart
-            .configure_mesh()
-            .x_desc(&plot.x_label)
-            .y_desc(&plot.y_label)
-            .light_line_style(WHITE.mix(0.0))
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .position(SeriesLabelPosition::UpperLeft)
             .draw()
-            .map_err(|e| draw_err(&e))?;
-        let mut any_label = false;
-        for s in &plot.series {
-            let c = color(s.color);
-            match s.kind {
-                Kind::Line => {
-                    any_label = true;
-                    chart
-                        .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
-                        .map_err(|e| draw_err(&e))?
-                        .label(s.label.clone())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-                        });
-                }
-                Kind::Outline => {
-                    chart
-                        .draw_series(LineSeries::new(s.points.iter().copied(), c.mix(0.6)))
-                        .map_err(|e| draw_err(&e))?;
-                }
-                Kind::Points => {
-                    any_label = true;
-                    chart
-                        .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, c.filled())))
-                        .map_err(|e| draw_err(&e))?
-                        .label(s.label.clone())
-                        .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+            .map_err(|e| err(&e))?;
+    }
+    Ok(())
+}
+
+/// A heat map: `z[j][i]` is the value of the cell at column i (x, left to right) and row j
+/// (y, bottom to top) of a regular grid over `x_range` × `y_range`; `None` cells (no value)
+/// are left blank. A colour bar over `z_range` is drawn to the right.
+#[derive(Debug, Clone)]
+pub struct Heatmap {
+    /// Caption above the map.
+    pub title: String,
+    /// Horizontal axis label (with units).
+    pub x_label: String,
+    /// Vertical axis label (with units).
+    pub y_label: String,
+    /// The grid's extent on x.
+    pub x_range: (f64, f64),
+    /// The grid's extent on y.
+    pub y_range: (f64, f64),
+    /// The cells, rows bottom to top.
+    pub z: Vec<Vec<Option<f64>>>,
+    /// The values mapped onto the colour scale's ends.
+    pub z_range: (f64, f64),
+    /// The colour bar's label.
+    pub z_label: String,
+}
+
+/// One panel of a [`Figure`].
+#[derive(Debug, Clone)]
+pub enum Panel {
+    /// Line and point series.
+    Plot(Plot),
+    /// A heat map with its colour bar.
+    Heatmap(Heatmap),
+}
+
+impl Panel {
+    /// The panel's size in pixels.
+    fn size(&self) -> (u32, u32) {
+        match self {
+            Panel::Plot(_) => (340, 260),
+            Panel::Heatmap(_) => (640, 480),
+        }
+    }
+}
+
+/// A figure of several panels in rows, under one title.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Caption above all panels.
+    pub title: String,
+    /// The panels, row by row.
+    pub rows: Vec<Vec<Panel>>,
+}
+
+/// Render a multi-panel figure to an SVG document.
+pub fn render_figure(fig: &Figure) -> Result<String, CliError> {
+    const TITLE: u32 = 34;
+    let row_size = |row: &[Panel]| {
+        row.iter()
+            .map(Panel::size)
+            .fold((0, 0), |(w, h), (pw, ph)| (w + pw, h.max(ph)))
+    };
+    let width = fig
+        .rows
+        .iter()
+        .map(|r| row_size(r).0)
+        .max()
+        .unwrap_or(0)
+        .max(400);
+    let height = TITLE + fig.rows.iter().map(|r| row_size(r).1).sum::<u32>();
+    let err = |e: &dyn std::fmt::Display| draw_err(&fig.title, e);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let root = root
+            .titled(&fig.title, ("sans-serif", 18))
+            .map_err(|e| err(&e))?;
+        let mut rest = root.clone();
+        for row in &fig.rows {
+            let (_, h) = row_size(row);
+            let (line, below) = rest.split_vertically(h);
+            rest = below;
+            let mut cell = line;
+            for panel in row {
+                let (left, right) = cell.split_horizontally(panel.size().0);
+                cell = right;
+                match panel {
+                    Panel::Plot(p) => draw_plot(&left, p, 14)?,
+                    Panel::Heatmap(m) => draw_heatmap(&left, m)?,
                 }
             }
         }
-        if any_label {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.3))
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()
-                .map_err(|e| draw_err(&e))?;
-        }
-        root.present().map_err(|e| draw_err(&e))?;
+        root.present().map_err(|e| err(&e))?;
     }
     Ok(svg)
+}
+
+/// Draw a heat map and its colour bar (viridis) into an area.
+fn draw_heatmap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &Heatmap,
+) -> Result<(), CliError> {
+    use plotters::style::colors::colormaps::ViridisRGB;
+    let err = |e: &dyn std::fmt::Display| draw_err(&m.title, e);
+    let finite = |(a, b): (f64, f64)| a.is_finite() && b.is_finite() && b > a;
+    if !finite(m.x_range) || !finite(m.y_range) || !finite(m.z_range) {
+        return Err(CliError::internal(format!(
+            "heat map '{}': ranges must be finite and increasing (x {:?}, y {:?}, z {:?})",
+            m.title, m.x_range, m.y_range, m.z_range
+        )));
+    }
+    let (w, _) = area.dim_in_pixel();
+    let (map_area, bar_area) = area.split_horizontally(w.saturating_sub(96));
+    let mut chart = ChartBuilder::on(&map_area)
+        .caption(&m.title, ("sans-serif", 14))
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(52)
+        .build_cartesian_2d(m.x_range.0..m.x_range.1, m.y_range.0..m.y_range.1)
+        .map_err(|e| err(&e))?;
+    let rows = m.z.len().max(1);
+    let cols = m.z.iter().map(Vec::len).max().unwrap_or(0).max(1);
+    let (cw, ch) = (
+        (m.x_range.1 - m.x_range.0) / cols as f64,
+        (m.y_range.1 - m.y_range.0) / rows as f64,
+    );
+    let colour = |v: f64| ViridisRGB::get_color_normalized(v, m.z_range.0, m.z_range.1);
+    let cells = m.z.iter().enumerate().flat_map(|(j, row)| {
+        row.iter().enumerate().filter_map(move |(i, v)| {
+            let v = (*v).filter(|v| v.is_finite())?;
+            let (x, y) = (m.x_range.0 + i as f64 * cw, m.y_range.0 + j as f64 * ch);
+            Some(Rectangle::new(
+                [(x, y), (x + cw, y + ch)],
+                colour(v.clamp(m.z_range.0, m.z_range.1)).filled(),
+            ))
+        })
+    });
+    // the frame first: its black axes end any legend before it (see [`data_points`])
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(&m.x_label)
+        .y_desc(&m.y_label)
+        .draw()
+        .map_err(|e| err(&e))?;
+    chart.draw_series(cells).map_err(|e| err(&e))?;
+    let (z0, z1) = m.z_range;
+    let mut bar = ChartBuilder::on(&bar_area)
+        .caption(&m.z_label, ("sans-serif", 12))
+        .margin_top(12)
+        .margin_bottom(48)
+        .margin_right(8)
+        .right_y_label_area_size(48)
+        .build_cartesian_2d(0.0..1.0, z0..z1)
+        .map_err(|e| err(&e))?;
+    // The colour bar is a legend: behind a white box, so [`data_points`] does not count it.
+    bar.draw_series(std::iter::once(Rectangle::new(
+        [(0.0, z0), (1.0, z1)],
+        WHITE.filled(),
+    )))
+    .map_err(|e| err(&e))?;
+    const STEPS: usize = 64;
+    let dz = (z1 - z0) / STEPS as f64;
+    bar.draw_series((0..STEPS).map(|k| {
+        let z = z0 + k as f64 * dz;
+        Rectangle::new([(0.0, z), (1.0, z + dz)], colour(z + 0.5 * dz).filled())
+    }))
+    .map_err(|e| err(&e))?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_label_style(("sans-serif", 12))
+        .draw()
+        .map_err(|e| err(&e))?;
+    Ok(())
 }
 
 /// The value of attribute `name` in one SVG tag (`<circle cx="3" …`), if present.
@@ -211,24 +406,24 @@ fn svg_attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
     Some(&tag[start..start + len])
 }
 
-/// The number of distinct data positions a figure made by [`render`] draws: the vertices of its
-/// coloured polylines and polygons and the centres of its markers, at 0.1 px resolution.
+/// The number of distinct data positions a figure made by [`render`] or [`render_figure`]
+/// draws: the vertices of its coloured polylines and polygons, the centres of its markers and
+/// of its heat-map cells, at 0.1 px resolution.
 ///
-/// Not counted: the frame (the background `<rect>`, the black axis and tick polylines, the grid
-/// `<line>`s, the labels) and the legend (everything from the legend box, the second `<rect>`,
-/// on). So an axis with nothing plotted counts 0 and a series collapsed to one pixel counts 1.
+/// Not counted: the frame (the background `<rect>`, the black axis, tick and grid lines, the
+/// labels) and the legends: a white-filled `<rect>` (a legend box, or the box behind a colour
+/// bar) starts a legend, and everything up to the next black line (the next panel's axes) is
+/// passed over. So an axis with nothing plotted counts 0 and a series collapsed to one pixel
+/// counts 1.
 pub fn data_points(svg: &str) -> usize {
-    if svg.contains(r#"class="data""#) {
-        return classed_data_points(svg);
-    }
     let mut seen = std::collections::HashSet::new();
     let mut rects = 0;
-    let key = |x: &str, y: &str| -> Option<(i64, i64)> {
-        let x: f64 = x.trim().parse().ok()?;
-        let y: f64 = y.trim().parse().ok()?;
-        // Pixel coordinates of a 720 × 540 figure: the rounding cannot overflow.
+    let mut in_legend = false;
+    let num = |tag: &str, a: &str| svg_attr(tag, a).and_then(|v| v.trim().parse::<f64>().ok());
+    let mut add = |x: f64, y: f64| {
+        // Pixel coordinates of a figure of a few thousand pixels: the rounding cannot overflow.
         #[allow(clippy::cast_possible_truncation)]
-        Some(((x * 10.0).round() as i64, (y * 10.0).round() as i64))
+        seen.insert(((x * 10.0).round() as i64, (y * 10.0).round() as i64));
     };
     for chunk in svg.split('<').skip(1) {
         let tag = chunk.split('>').next().unwrap_or("");
@@ -236,30 +431,48 @@ pub fn data_points(svg: &str) -> usize {
             .split(|c: char| c.is_whitespace() || c == '/')
             .next()
             .unwrap_or("");
+        let fill = svg_attr(tag, "fill");
         match name {
             "rect" => {
                 rects += 1;
-                if rects >= 2 {
-                    break; // the legend box: the rest is the legend
+                if rects == 1 {
+                    continue; // the page background
                 }
-            }
-            "polyline" | "polygon" => {
-                if name == "polyline" && svg_attr(tag, "stroke") == Some("#000000") {
-                    continue; // axis line or tick
-                }
-                for pair in svg_attr(tag, "points").unwrap_or("").split_whitespace() {
-                    if let Some((x, y)) = pair.split_once(',') {
-                        if let Some(k) = key(x, y) {
-                            seen.insert(k);
+                match fill {
+                    Some("#FFFFFF") => in_legend = true,
+                    Some("none") | Some("#000000") | None => {}
+                    Some(_) if in_legend => {}
+                    Some(_) => {
+                        if let (Some(x), Some(y), Some(w), Some(h)) = (
+                            num(tag, "x"),
+                            num(tag, "y"),
+                            num(tag, "width"),
+                            num(tag, "height"),
+                        ) {
+                            add(x + 0.5 * w, y + 0.5 * h);
                         }
                     }
                 }
             }
-            "circle" => {
-                if let (Some(x), Some(y)) = (svg_attr(tag, "cx"), svg_attr(tag, "cy")) {
-                    if let Some(k) = key(x, y) {
-                        seen.insert(k);
+            "polyline" | "polygon" | "line" => {
+                if svg_attr(tag, "stroke") == Some("#000000") || fill == Some("#000000") {
+                    in_legend = false; // axis, tick or grid line: a panel's frame
+                    continue;
+                }
+                if in_legend {
+                    continue;
+                }
+                for pair in svg_attr(tag, "points").unwrap_or("").split_whitespace() {
+                    if let Some((x, y)) = pair.split_once(',') {
+                        if let (Ok(x), Ok(y)) = (x.trim().parse::<f64>(), y.trim().parse::<f64>()) {
+                            add(x, y);
+                        }
                     }
+                }
+            }
+            "circle" if !in_legend => {
+                if let (Some(x), Some(y)) = (num(tag, "cx"), num(tag, "cy")) {
+                    add(x, y);
                 }
             }
             _ => {}
@@ -268,40 +481,22 @@ pub fn data_points(svg: &str) -> usize {
     seen.len()
 }
 
-/// Distinct data vertices of an SVG whose data elements are marked `class="data"` (the
-/// hand-drawn panels of [`crate::plot`]): polyline vertices and rectangle centres.
-fn classed_data_points(svg: &str) -> usize {
-    let mut seen = std::collections::HashSet::new();
-    let num = |t: &str, a: &str| svg_attr(t, a).and_then(|v| v.trim().parse::<f64>().ok());
-    for chunk in svg.split('<').skip(1) {
-        let tag = chunk.split('>').next().unwrap_or("");
-        if svg_attr(tag, "class") != Some("data") {
-            continue;
-        }
-        let mut add = |x: f64, y: f64| {
-            #[allow(clippy::cast_possible_truncation)]
-            seen.insert(((x * 10.0).round() as i64, (y * 10.0).round() as i64));
-        };
-        if tag.starts_with("rect") {
-            if let (Some(x), Some(y), Some(w), Some(h)) = (
-                num(tag, "x"),
-                num(tag, "y"),
-                num(tag, "width"),
-                num(tag, "height"),
-            ) {
-                add(x + 0.5 * w, y + 0.5 * h);
-            }
-        } else {
-            for pair in svg_attr(tag, "points").unwrap_or("").split_whitespace() {
-                if let Some((x, y)) = pair.split_once(',') {
-                    if let (Ok(x), Ok(y)) = (x.parse::<f64>(), y.parse::<f64>()) {
-                        add(x, y);
-                    }
-                }
-            }
-        }
-    }
-    seen.len()
+/// Write `contents` to `path` atomically: a temporary file beside it, then a rename, so a
+/// reader never sees a half-written file and an interrupted write leaves the old one.
+pub fn write_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    std::fs::write(&tmp, contents)?;
+    std::fs::rename(&tmp, path).inspect_err(|_| {
+        let _ = std::fs::remove_file(&tmp);
+    })
 }
 
 /// Check that a figure shows its data and not an empty axis: at least `min_points` distinct

@@ -6,7 +6,6 @@
 pub mod cmd;
 pub mod error;
 pub mod figure;
-pub mod plot;
 pub mod replay;
 pub mod report;
 pub mod suite;

@@ -193,6 +193,63 @@ fn empty_axis_is_rejected() {
     assert!(check_has_data(&one, 2).is_err());
 }
 
+fn heatmap(z: Vec<Vec<Option<f64>>>) -> figure::Heatmap {
+    figure::Heatmap {
+        title: "map".into(),
+        x_label: "a".into(),
+        y_label: "b".into(),
+        x_range: (0.0, 1.0),
+        y_range: (0.0, 1.0),
+        z,
+        z_range: (0.0, 1.0),
+        z_label: "z".into(),
+    }
+}
+
+#[test]
+fn multi_panel_figures_count_cells_and_series_not_legends_or_colour_bars() {
+    use figure::{render_figure, Figure, Panel};
+    // 3 × 2 cells with one missing: 5 drawn cells; the 64-step colour bar is not data.
+    let z = vec![
+        vec![Some(0.0), Some(0.5), None],
+        vec![Some(1.0), Some(0.2), Some(0.7)],
+    ];
+    let two_rows = Figure {
+        title: "two rows".into(),
+        rows: vec![
+            vec![
+                Panel::Plot(plot(vec![Series::line(
+                    "a",
+                    vec![(0.0, 0.0), (1.0, 1.0)],
+                    0,
+                )])),
+                Panel::Plot(plot(vec![Series::points("b", vec![(0.5, 0.5)], 1)])),
+            ],
+            vec![Panel::Heatmap(heatmap(z))],
+        ],
+    };
+    let svg = render_figure(&two_rows).unwrap();
+    // 2 line vertices + 1 marker + 5 cells; both legends and the colour bar passed over.
+    assert_eq!(data_points(&svg), 8);
+    let blank = Figure {
+        title: "blank".into(),
+        rows: vec![vec![Panel::Heatmap(heatmap(vec![vec![None; 4]; 4]))]],
+    };
+    let svg = render_figure(&blank).unwrap();
+    assert!(svg.contains("<rect"), "the colour bar is drawn");
+    assert_eq!(data_points(&svg), 0);
+    // Bad ranges are an error, not a blank figure.
+    let mut bad = heatmap(vec![vec![Some(0.5)]]);
+    bad.z_range = (1.0, 1.0);
+    let e = render_figure(&Figure {
+        title: "bad".into(),
+        rows: vec![vec![Panel::Heatmap(bad)]],
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("ranges must be finite and increasing"), "{e}");
+}
+
 #[test]
 fn report_refuses_a_figure_without_data_and_keeps_the_old_report() {
     let dir = TempDir::new("nodata");

@@ -2,7 +2,7 @@
 //! another defuzzifier, and draw its control surface and membership functions (Fig 5.8).
 
 use crate::error::CliError;
-use crate::plot::{write_atomic, Frame, Series, Svg, PALETTE};
+use crate::figure::{self, render_figure, write_atomic, Figure, Heatmap, Panel, Plot};
 use fuzzy::{Defuzzifier, Engine};
 use serde_json::{json, Map, Value};
 use std::path::PathBuf;
@@ -201,46 +201,31 @@ pub(crate) fn surface_svg(
                 .map(|v| (v.name.clone(), v.range, v.terms.as_slice())),
         )
         .collect();
-    let pw = 260.0;
-    let width = 70.0 + vars.len() as f64 * (pw + 60.0);
-    let width = width.max(700.0);
-    let height = 260.0 + 520.0;
-    let mut svg = Svg::new(width, height);
-    svg.text(
-        width / 2.0,
-        22.0,
-        15.0,
-        "middle",
-        &format!("{} — membership functions and control surface", e.name()),
-    );
-    for (k, (name, r, terms)) in vars.iter().enumerate() {
-        let f = Frame {
-            x: 60.0 + k as f64 * (pw + 60.0),
-            y: 50.0,
-            w: pw,
-            h: 150.0,
-            xr: *r,
-            yr: (0.0, 1.05),
-        };
-        let series: Vec<Series> = terms
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                let pts = (0..=400)
-                    .map(|j| {
-                        let x = r.0 + (r.1 - r.0) * j as f64 / 400.0;
-                        (x, t.membership(x))
-                    })
-                    .collect();
-                Series {
-                    label: t.name.clone(),
-                    points: pts,
-                    colour: PALETTE[i % PALETTE.len()].to_string(),
-                }
+    let membership: Vec<Panel> = vars
+        .iter()
+        .map(|(name, r, terms)| {
+            let series = terms
+                .iter()
+                .enumerate()
+                .map(|(i, t)| {
+                    let pts = (0..=400)
+                        .map(|j| {
+                            let x = r.0 + (r.1 - r.0) * j as f64 / 400.0;
+                            (x, t.membership(x))
+                        })
+                        .collect();
+                    figure::Series::line(t.name.clone(), pts, i)
+                })
+                .collect();
+            Panel::Plot(Plot {
+                title: name.clone(),
+                x_label: name.clone(),
+                y_label: "membership".into(),
+                series,
+                equal_aspect: false,
             })
-            .collect();
-        svg.line_panel(&f, name, name, "membership", &series);
-    }
+        })
+        .collect();
     let (a, b) = (&e.inputs()[0], &e.inputs()[1]);
     let out = &e.outputs()[0];
     let mut s = e.scratch();
@@ -253,28 +238,24 @@ pub(crate) fn surface_svg(
             *cell = e.evaluate(&x, &mut s).ok().map(|o| o[0]);
         }
     }
-    let f = Frame {
-        x: 80.0,
-        y: 270.0,
-        w: 520.0,
-        h: 440.0,
-        xr: a.range,
-        yr: b.range,
-    };
-    svg.heatmap(
-        &f,
-        &format!(
+    let surface = Heatmap {
+        title: format!(
             "{} over ({}, {}), defuzzifier {}",
             out.name,
             a.name,
             b.name,
             out.defuzzifier.fll_name()
         ),
-        &a.name,
-        &b.name,
-        &z,
-        out.range,
-        &out.name,
-    );
-    Ok(svg.finish())
+        x_label: a.name.clone(),
+        y_label: b.name.clone(),
+        x_range: a.range,
+        y_range: b.range,
+        z,
+        z_range: out.range,
+        z_label: out.name.clone(),
+    };
+    render_figure(&Figure {
+        title: format!("{} — membership functions and control surface", e.name()),
+        rows: vec![membership, vec![Panel::Heatmap(surface)]],
+    })
 }

@@ -185,7 +185,7 @@ fn car_outline(x: &[f64], l: f64) -> (Polyline, Polyline) {
 /// and at start and goal (`car`: its wheelbase). Written atomically (temp file + rename).
 pub fn write_plot(report: &SteerReport, path: &Path, car: Option<f64>) -> Result<(), CliError> {
     let svg = plot_svg(report, car, None)?;
-    crate::plot::write_atomic(path, &svg)
+    crate::figure::write_atomic(path, &svg)
         .map_err(|e| CliError::internal(format!("writing {}: {e}", path.display())))
 }
 

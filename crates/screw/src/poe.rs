@@ -124,17 +124,9 @@ impl Joint {
     /// A revolute joint with unit axis ω through q (Eq 3.13: ξ = (−ω × q, ω)).
     pub fn revolute(w: Vector3<f64>, q: Vector3<f64>) -> Result<Joint> {
         let twist = crate::se3::revolute_twist(&w, &q)?;
-        let wh = hat3(&w);
-        // foot of the perpendicular: q − ω(ωᵀq)
-        let point = q - w * w.dot(&q);
         Ok(Joint {
-            kind: JointKind::Revolute,
             twist,
-            point,
-            limits: (f64::NEG_INFINITY, f64::INFINITY),
-            name: String::new(),
-            wh,
-            wh2: wh * wh,
+            ..Joint::revolute_unit(w, q)
         })
     }
 
@@ -144,6 +136,7 @@ impl Joint {
         Joint {
             kind: JointKind::Revolute,
             twist: Twist { v: -w.cross(&q), w },
+            // foot of the perpendicular: q − ω(ωᵀq)
             point: q - w * w.dot(&q),
             limits: (f64::NEG_INFINITY, f64::INFINITY),
             name: String::new(),

@@ -22,6 +22,9 @@
 //!
 //! [[field]]                  # g2
 //! components = ["0", "0", "0", "1"]
+//!
+//! [chart]                    # optional: open intervals a state variable must stay in
+//! phi = ["-pi/2", "pi/2"]    # (numbers, or constant expressions such as "pi/2")
 //! ```
 
 use std::collections::{BTreeMap, HashMap};
@@ -62,6 +65,7 @@ pub struct System {
     fields: Vec<Arc<Field>>,
     depth: usize,
     at: Vec<f64>,
+    chart: Vec<Option<(f64, f64)>>,
     cache: Mutex<HashMap<String, Arc<Field>>>,
 }
 
@@ -89,6 +93,7 @@ impl Clone for System {
             fields: self.fields.clone(),
             depth: self.depth,
             at: self.at.clone(),
+            chart: self.chart.clone(),
             cache: Mutex::new(HashMap::new()),
         }
     }
@@ -108,6 +113,16 @@ struct FileSystem {
     params: BTreeMap<String, toml::Spanned<f64>>,
     #[serde(default)]
     field: Vec<FileField>,
+    #[serde(default)]
+    chart: BTreeMap<String, toml::Spanned<Vec<ChartBound>>>,
+}
+
+/// One end of a chart interval: a number or a constant expression ("pi/2").
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum ChartBound {
+    Num(f64),
+    Expr(String),
 }
 
 #[derive(Debug, Deserialize)]
@@ -267,6 +282,39 @@ impl System {
                 v
             }
         };
+        let mut chart = vec![None; n];
+        for (var, bounds) in &file.chart {
+            let here = |m: String| LieError::SystemParse {
+                location: loc(bounds.span().start, &format!("chart {var}")),
+                message: m,
+            };
+            let i = state.iter().position(|s| s == var).ok_or_else(|| {
+                here(format!(
+                    "'{var}' is not a state variable (expected one of: {})",
+                    state.join(", ")
+                ))
+            })?;
+            let ends = bounds
+                .get_ref()
+                .iter()
+                .map(|b| match b {
+                    ChartBound::Num(v) => Ok(*v),
+                    ChartBound::Expr(e) => parse(e, &[], &[])
+                        .map(|x| x.eval(&[], &[]))
+                        .map_err(|pe| here(format!("'{e}': {}", pe.message))),
+                })
+                .collect::<Result<Vec<f64>, _>>()?;
+            match ends[..] {
+                [lo, hi] if lo.is_finite() && hi.is_finite() && lo < hi => {
+                    chart[i] = Some((lo, hi));
+                }
+                _ => {
+                    return Err(here(format!(
+                        "{ends:?}: expected two finite ends, lower < upper"
+                    )))
+                }
+            }
+        }
         Ok(System {
             name: file.name.unwrap_or_else(|| origin.to_string()),
             description: file.description.unwrap_or_default(),
@@ -277,6 +325,7 @@ impl System {
             fields,
             depth,
             at,
+            chart,
             cache: Mutex::new(HashMap::new()),
         })
     }
@@ -363,6 +412,7 @@ impl System {
             fields,
             depth: 3,
             at: vec![0.0; n],
+            chart: vec![None; n],
             cache: Mutex::new(HashMap::new()),
         })
     }
@@ -421,6 +471,7 @@ impl System {
             fields: out,
             depth: 3,
             at: vec![0.0; n],
+            chart: vec![None; n],
             cache: Mutex::new(HashMap::new()),
         })
     }
@@ -447,6 +498,12 @@ impl System {
             .map(|f| Arc::new(Field::new(f.components().to_vec(), s.param_values.clone())))
             .collect();
         Ok(s)
+    }
+
+    /// The chart: per state variable, the open interval (lo, hi) it must stay in (where the
+    /// fields are finite, e.g. |φ| < π/2 for the car), or None for no bound.
+    pub fn chart(&self) -> &[Option<(f64, f64)>] {
+        &self.chart
     }
 
     /// The system's name.
@@ -601,6 +658,14 @@ impl System {
             out.push_str("\n[[field]]\n");
             let c: Vec<String> = self.show(f).iter().map(|s| q(s)).collect();
             out.push_str(&format!("components = [{}]\n", c.join(", ")));
+        }
+        if self.chart.iter().any(Option::is_some) {
+            out.push_str("\n[chart]\n");
+            for (name, b) in self.state.iter().zip(&self.chart) {
+                if let Some((lo, hi)) = b {
+                    out.push_str(&format!("{name} = [{lo:?}, {hi:?}]\n"));
+                }
+            }
         }
         out
     }

@@ -212,3 +212,35 @@ proptest::proptest! {
         }
     }
 }
+
+/// `[chart]`: open intervals per state variable, numbers or constant expressions; kept
+/// through `with_param` and `to_toml`; bad entries name the table and what was expected.
+#[test]
+fn chart_bounds_from_files() {
+    let car = System::builtin("car").unwrap();
+    let half = std::f64::consts::FRAC_PI_2;
+    assert_eq!(car.chart()[3], Some((-half, half)));
+    assert!(car.chart()[..3].iter().all(Option::is_none));
+    assert_eq!(car.with_param("l", 0.6).unwrap().chart(), car.chart());
+    let again = System::from_toml_str(&car.to_toml(), "round trip").unwrap();
+    assert_eq!(again.chart(), car.chart());
+    let ss = System::builtin("sphere-sphere").unwrap();
+    assert!(ss.chart()[0].is_some() && ss.chart()[2].is_some() && ss.chart()[1].is_none());
+    let base = "state = [\"x\", \"y\"]\n[[field]]\ncomponents = [\"1\", \"tan(y)\"]\n[chart]\n";
+    let ok = System::from_toml_str(&format!("{base}y = [-1, \"pi/4\"]\n"), "t").unwrap();
+    assert_eq!(ok.chart()[1], Some((-1.0, std::f64::consts::FRAC_PI_4)));
+    assert_eq!(ok.chart()[0], None);
+    for (bad, says) in [
+        ("z = [0, 1]", "'z' is not a state variable"),
+        ("y = [1, 0]", "lower < upper"),
+        ("y = [0]", "expected two finite ends"),
+        ("y = [0, \"1/0\"]", "division by zero"),
+        ("y = [0, \"x\"]", "'x'"),
+    ] {
+        let e = System::from_toml_str(&format!("{base}{bad}\n"), "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("chart y") || e.contains("chart z"), "{bad}: {e}");
+        assert!(e.contains(says), "{bad}: {e}");
+    }
+}

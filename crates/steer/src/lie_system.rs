@@ -1,9 +1,9 @@
 //! Any `lie::system::System` (built-in or a TOML system file) as a [`SteerSystem`]: its exact
 //! symbolic brackets (`bracket_field`) give the extended system's fields. Bracket fields are
 //! built once per bracket and cached. The chart is where the generator fields are finite
-//! (`lie` reports a non-finite value as an error), optionally narrowed by box bounds; the
-//! built-ins whose fields blow up at a chart edge (the car at |φ| = π/2, the spheres at their
-//! poles) get those bounds from [`LieSystem::builtin`].
+//! (`lie` reports a non-finite value as an error), narrowed by the system's `[chart]` bounds
+//! (the car's |φ| < π/2, the spheres' latitudes away from the poles) kept [`EDGE`] inside, and
+//! by any box bounds added with [`LieSystem::with_bound`].
 
 use crate::error::SteerError;
 use crate::system::SteerSystem;
@@ -23,19 +23,9 @@ pub struct LieSystem {
     bounds: Vec<Option<(f64, f64)>>,
 }
 
-/// Half-width of the open chart |u| < π/2 − 1e-6 used for tan/sec singularities.
-const HALF: f64 = std::f64::consts::FRAC_PI_2 - 1e-6;
-
-/// The chart bounds of the built-ins (state index, name it must have): the car's steering
-/// angle (tan φ, §4.1), the sphere latitudes (sec u, the charts omit the poles, §4.2, §5.8).
-fn builtin_chart(name: &str) -> &'static [(usize, &'static str)] {
-    match name {
-        "car" => &[(3, "phi")],
-        "sphere-plane" => &[(0, "u_f")],
-        "sphere-sphere" => &[(0, "u_f"), (2, "u_o")],
-        _ => &[],
-    }
-}
+/// How far inside a chart edge of the system file steering stops: at 1e-6 from |φ| = π/2 the
+/// car's tan φ is 1e6, still finite.
+pub const EDGE: f64 = 1e-6;
 
 impl LieSystem {
     /// Wrap a `lie` system.
@@ -47,35 +37,29 @@ impl LieSystem {
                 })
             })
             .collect::<Result<_, _>>()?;
-        let n = sys.dim();
+        let bounds = sys
+            .chart()
+            .iter()
+            .map(|b| b.map(|(lo, hi)| (lo + EDGE, hi - EDGE)))
+            .collect();
         Ok(LieSystem {
             sys,
             gens,
             cache: Mutex::new(HashMap::new()),
             scratch: Mutex::new(Vec::new()),
-            bounds: vec![None; n],
+            bounds,
         })
     }
 
     /// A built-in of `lie` (parameters as in its file: the car's l = 1, sphere-plane's
-    /// r_f = 1.375) with its chart bounds (`builtin_chart`).
+    /// r_f = 1.375).
     pub fn builtin(name: &str) -> Result<Self, SteerError> {
         let sys = System::builtin(name).map_err(|e| SteerError::Field(e.to_string()))?;
-        let mut s = LieSystem::new(sys)?;
-        for &(i, var) in builtin_chart(name) {
-            if s.sys.state().get(i).map(String::as_str) == Some(var) {
-                s = s.with_bound(i, -HALF, HALF);
-            }
-        }
-        Ok(s)
+        LieSystem::new(sys)
     }
 
-    /// A built-in name (as [`builtin`](Self::builtin), with its chart) or a path to a TOML
-    /// system file (`lie::system::System::load`; chart: where the fields are finite).
+    /// A built-in name or a path to a TOML system file (`lie::system::System::load`).
     pub fn load(name_or_path: &str) -> Result<Self, SteerError> {
-        if System::builtin_toml(name_or_path).is_some() {
-            return LieSystem::builtin(name_or_path);
-        }
         let sys = System::load(name_or_path).map_err(|e| SteerError::Field(e.to_string()))?;
         LieSystem::new(sys)
     }

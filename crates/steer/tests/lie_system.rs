@@ -89,3 +89,14 @@ fn toml_file_system_lands_in_one_pass() {
     assert!(r.error < 1e-8, "{}", r.error);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A user's system file carries its own chart: steering stops inside it.
+#[test]
+fn user_file_chart_is_respected() {
+    let text = "name = \"tan\"\nstate = [\"x\", \"y\"]\n[[field]]\ncomponents = [\"1\", \"0\"]\n\
+                [[field]]\ncomponents = [\"0\", \"1\"]\n[chart]\ny = [\"-pi/4\", \"pi/4\"]\n";
+    let sys = LieSystem::new(lie::system::System::from_toml_str(text, "t").unwrap()).unwrap();
+    assert!(sys.chart(&[0.0, 0.7]).is_ok());
+    let e = sys.chart(&[0.0, 0.8]).unwrap_err();
+    assert!(e.contains("y = 0.8"), "{e}");
+}

@@ -37,6 +37,9 @@ enum Command {
 }
 
 fn main() {
+    // Output piped into `head` ends the program quietly, as Unix tools do, instead of a panic
+    // on the closed pipe. Only stdout is a pipe here; every file is written before printing.
+    sigpipe::reset();
     let cli = Cli::parse();
     let result: Result<(), CliError> = match cli.command {
         Command::Run(args) => cmd::run::run(&args),

@@ -75,3 +75,20 @@ fn bad_input_exits_2() {
         assert!(out.stdout.is_empty());
     }
 }
+
+/// Output into a pipe that is already closed (`manip … | head` after head exits) ends the
+/// program quietly, without a panic message.
+#[test]
+fn closed_stdout_is_not_a_panic() {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_manip"))
+        .args(["lie", "--system", "sphere-sphere", "--depth", "4"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before anything is written
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}

@@ -83,6 +83,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             closure.kept.contains(&i),
         ));
     }
+    // the open chart of the system file: (variable, lower, upper)
+    let chart: Vec<(String, f64, f64)> = sys
+        .state()
+        .iter()
+        .zip(sys.chart())
+        .filter_map(|(n, b)| b.map(|(lo, hi)| (n.clone(), lo, hi)))
+        .collect();
     if args.json {
         let basis: Vec<serde_json::Value> = rows
             .iter()
@@ -102,10 +109,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .zip(sys.param_values())
             .map(|(n, v)| (n.clone(), json!(v)))
             .collect();
+        let chart: serde_json::Map<String, serde_json::Value> = chart
+            .iter()
+            .map(|(n, lo, hi)| (n.clone(), json!([lo, hi])))
+            .collect();
         return print_json(&json!({
             "system": sys.name(),
             "state": sys.state(),
             "params": params,
+            "chart": chart,
             "at": at,
             "depth": depth,
             "basis": basis,
@@ -131,6 +143,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             format!(", parameters {}", params.join(", "))
         }
     );
+    if !chart.is_empty() {
+        let open: Vec<String> = chart
+            .iter()
+            .map(|(n, lo, hi)| format!("{lo:.6} < {n} < {hi:.6}"))
+            .collect();
+        println!("chart (where the fields are defined): {}", open.join(", "));
+    }
     println!(
         "P. Hall basis up to length {depth}, evaluated at ({})",
         fmt_vec(&at)

@@ -13,6 +13,7 @@ pub mod metrics;
 pub mod procedures;
 pub mod safety;
 pub mod sensors;
+pub mod verification;
 pub mod world;
 
 pub use arms::{Arm, Arms};

@@ -150,14 +150,14 @@ pub struct Sim {
     pub readings: Vec<[f64; 6]>,
     controller: SlipController,
     encoder: EncoderMap,
-    pair: ContactPair,
+    pub(crate) pair: ContactPair,
     /// Believed fingertip poses (palm) of the grasp after the lift: what reconfiguration returns
     /// the fingers to.
     grasp_tips: Vec<Isometry3<f64>>,
     /// True fingertip poses at the same moment (for the return error, §6.2.2).
     grasp_true: Vec<Isometry3<f64>>,
     /// Believed contact coordinates per finger (open loop).
-    alpha: Vec<[f64; 5]>,
+    pub(crate) alpha: Vec<[f64; 5]>,
     /// Rotation from the contact model's finger frame to ours (per finger, fixed at the grasp).
     r_c: Vec<UnitQuaternion<f64>>,
     /// Distance between object and fingertip centres at the grasp (the squeeze).
@@ -490,7 +490,7 @@ impl Sim {
     /// Finger pose (palm) for contact coordinates `a` on the believed object (Eq 3.28 with V = 0
     /// integrated: the finger frame placed by the contact state, squeeze kept along the line of
     /// centres).
-    fn pose_from_alpha(&self, i: usize, a: &[f64; 5]) -> Result<Isometry3<f64>> {
+    pub(crate) fn pose_from_alpha(&self, i: usize, a: &[f64; 5]) -> Result<Isometry3<f64>> {
         let g = self
             .pair
             .relative_pose(a)
@@ -504,7 +504,7 @@ impl Sim {
 
     /// Contact coordinates whose finger pose is `g_pf` (palm), near `guess`: the contact point on
     /// each body from the line of centres, ψ by a scan and refinement of the orientation error.
-    fn alpha_from_pose(
+    pub(crate) fn alpha_from_pose(
         &self,
         i: usize,
         g_pf: &Isometry3<f64>,
@@ -1141,7 +1141,7 @@ pub fn elbow_angle(
     Ok(a.angle(&b))
 }
 
-fn ik_near(
+pub(crate) fn ik_near(
     arm: &crate::arms::Arm,
     i: usize,
     g: &Isometry3<f64>,
@@ -1164,7 +1164,7 @@ fn ik_near(
         })
 }
 
-fn rk4(pair: &ContactPair, a: &[f64; 5], vel: &[f64; 6], h: f64) -> contact::Result<[f64; 5]> {
+pub(crate) fn rk4(pair: &ContactPair, a: &[f64; 5], vel: &[f64; 6], h: f64) -> contact::Result<[f64; 5]> {
     let add = |x: &[f64; 5], k: &[f64; 5], s: f64| -> [f64; 5] {
         std::array::from_fn(|j| x[j] + s * k[j])
     };

@@ -65,6 +65,47 @@ pub enum ProcedureSpec {
     },
     /// The slip check alone (appendix C.10).
     CheckSlip,
+    /// Compliance trials (§5.10, Table 5.1): `trials` fresh acquisitions of the bench's object,
+    /// each placed off centre by up to `placement` in and with its own sensor-noise seed; the
+    /// compliance index of each (`crate::verification`). Runs on its own benches.
+    ComplianceTrials {
+        /// Number of acquisitions (§5.10: five).
+        #[serde(default = "default_trials")]
+        trials: usize,
+        /// Largest placement offset in x and y, in.
+        #[serde(default = "default_placement")]
+        placement: f64,
+        /// Seed of the offsets and of the sensor noise.
+        #[serde(default = "default_seed")]
+        seed: u64,
+    },
+    /// One finger's Lie-bracket motion on the held object (§5.12): `flow` = "twist" (amount in
+    /// degrees), "g4" or "g5" (amount = h4, h5); `finger` 1-based. Needs an acquire before it.
+    BracketFlow {
+        /// Robot / finger, 1-based (§5.12: robot 1).
+        #[serde(default = "default_finger")]
+        finger: usize,
+        /// Which bracket motion.
+        flow: crate::verification::BracketKind,
+        /// Degrees (twist) or h (g4, g5).
+        amount: f64,
+    },
+}
+
+fn default_finger() -> usize {
+    1
+}
+
+fn default_trials() -> usize {
+    crate::verification::ComplianceConfig::default().trials
+}
+
+fn default_placement() -> f64 {
+    crate::verification::ComplianceConfig::default().placement
+}
+
+fn default_seed() -> u64 {
+    crate::verification::ComplianceConfig::default().seed
 }
 
 fn default_step() -> f64 {
@@ -172,6 +213,35 @@ impl Experiment {
                     )
                     .map(|_| ()),
                 ProcedureSpec::CheckSlip => sim.check_slip().map(|_| ()),
+                ProcedureSpec::ComplianceTrials {
+                    trials,
+                    placement,
+                    seed,
+                } => {
+                    let config = crate::verification::ComplianceConfig {
+                        trials: *trials,
+                        placement: *placement,
+                        seed: *seed,
+                    };
+                    crate::verification::compliance_trials(&bench, &self.options, &config).map(
+                        |s| {
+                            sim.log
+                                .procedures
+                                .push(crate::verification::compliance_record(&s))
+                        },
+                    )
+                }
+                ProcedureSpec::BracketFlow {
+                    finger,
+                    flow,
+                    amount,
+                } => crate::verification::bracket_flow(
+                    &mut sim,
+                    finger.saturating_sub(1),
+                    *flow,
+                    *amount,
+                )
+                .map(|_| ()),
             };
             progress(k + 1, total, &format!("{p:?}"));
             if let Err(e) = r {

@@ -92,6 +92,10 @@ pub struct ComplianceTrial {
     pub index: f64,
     /// The acquisition's stop text ("lifted …" or why not).
     pub stop: String,
+    /// Fuzzy rounds per finger during the acquisition.
+    pub rounds: Vec<usize>,
+    /// Whether every finger's fuzzy loop settled (|Δx| < tolerance) before its round cap.
+    pub settled: bool,
 }
 
 /// A series of trials on one object.
@@ -111,9 +115,11 @@ impl ComplianceSeries {
 
     /// Smallest and largest index.
     pub fn range(&self) -> (f64, f64) {
-        self.trials.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
-            (a.min(t.index), b.max(t.index))
-        })
+        self.trials
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
+                (a.min(t.index), b.max(t.index))
+            })
     }
 
     /// Mean index.
@@ -205,18 +211,36 @@ pub fn compliance_trials(
         let mut sim = Sim::new(&b, options.clone())?;
         let rec = sim.acquire()?;
         let (index, fingers) = compliance_index(&sim)?;
+        let rounds = fuzzy_rounds(&rec);
+        let cap = options.adjust.max_iterations;
         trials.push(ComplianceTrial {
             trial: k,
             offset,
             fingers,
             index,
             stop: rec.stop,
+            settled: !rounds.is_empty() && rounds.iter().all(|&r| r < cap),
+            rounds,
         });
     }
     Ok(ComplianceSeries {
         object: bench.name.clone(),
         trials,
     })
+}
+
+/// The fuzzy rounds per finger noted by [`Sim::acquire`] ("fuzzy iterations per finger: [..]").
+fn fuzzy_rounds(rec: &ProcedureRecord) -> Vec<usize> {
+    rec.notes
+        .iter()
+        .find_map(|n| n.strip_prefix("fuzzy iterations per finger: "))
+        .map(|list| {
+            list.trim_matches(|c| c == '[' || c == ']')
+                .split(',')
+                .filter_map(|x| x.trim().parse().ok())
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// Whether the series are in strictly decreasing order of compliance with no overlap: every
@@ -244,11 +268,13 @@ pub fn compliance_record(s: &ComplianceSeries) -> ProcedureRecord {
     );
     for t in &s.trials {
         rec.notes.push(format!(
-            "trial {}: offset ({:+.3}, {:+.3}) in, index {:.4}, per finger {:?}, {}",
+            "trial {}: offset ({:+.3}, {:+.3}) in, index {:.4}, fuzzy rounds {:?}{}, per finger {:?}, {}",
             t.trial + 1,
             t.offset[0],
             t.offset[1],
             t.index,
+            t.rounds,
+            if t.settled { "" } else { " (not settled)" },
             t.fingers
                 .iter()
                 .map(|f| (f.fraction * 1e4).round() / 1e4)
@@ -305,6 +331,8 @@ pub struct BracketRun {
     pub predicted: [f64; 5],
     /// The plan's states along the word (model), one per RK4 step.
     pub planned_states: Vec<[f64; 5]>,
+    /// Planned wrist positions (palm frame, in), one per planned state.
+    pub planned_wrist: Vec<[f64; 3]>,
     /// Contact state measured on the world's true finger and object poses before the motion.
     pub measured_start: [f64; 5],
     /// The same after the motion.
@@ -381,19 +409,41 @@ fn measured_state(sim: &mut Sim, i: usize, guess: &[f64; 5]) -> Result<[f64; 5]>
     a
 }
 
-/// Finger `finger` (0-based) executes a bracket motion on the held, still object (§5.12):
-/// requires a grasp (run [`Sim::acquire`] first). The word is integrated on the model by RK4
-/// (Eq 3.25, `flow_step`), each state placed as a fingertip pose (Eq 3.28 with V = 0, the
-/// squeeze kept), then IK, safety check, reduction and execution like every motion.
-pub fn bracket_flow(
-    sim: &mut Sim,
+/// A bracket motion planned for one finger: the word, the model's states along it, the planned
+/// wrist path (model poses, no IK), and the joint path or why the arm cannot follow it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BracketPlan {
+    /// The word (generator index 0 = g1, signed time) in time order.
+    pub word: Vec<(usize, f64)>,
+    /// Contact state where the plan starts (the grasp, nominal).
+    pub start: [f64; 5],
+    /// The plan's target (the twist: start + Δψ; g4/g5: the word's end on the model).
+    pub target: [f64; 5],
+    /// The word integrated on the model (Eq 3.25, RK4).
+    pub predicted: [f64; 5],
+    /// The model's states along the word, one per RK4 step.
+    pub states: Vec<[f64; 5]>,
+    /// Planned wrist positions (palm frame, in), one per state.
+    pub planned_wrist: Vec<[f64; 3]>,
+    /// The joint path, or the reason IK within the joint limits fails (§5.11).
+    pub joints: std::result::Result<Vec<[f64; 6]>, String>,
+}
+
+/// Plan finger `finger`'s (0-based) bracket motion from its grasp (run [`Sim::acquire`] first):
+/// the word is integrated on the model by RK4 (Eq 3.25, `flow_step`) and each state placed as a
+/// fingertip pose on the still object (Eq 3.28 with V = 0, the squeeze kept), then IK.
+pub fn plan_bracket(
+    sim: &Sim,
     finger: usize,
     kind: BracketKind,
     amount: f64,
-) -> Result<BracketRun> {
+) -> Result<BracketPlan> {
     let name = "bracket verification";
     if !amount.is_finite() || amount == 0.0 {
-        return Err(perr(name, format!("amount {amount}: expected a finite, non-zero number")));
+        return Err(perr(
+            name,
+            format!("amount {amount}: expected a finite, non-zero number"),
+        ));
     }
     let Some(start) = sim.alpha.get(finger).copied() else {
         return Err(perr(
@@ -406,7 +456,6 @@ pub fn bracket_flow(
         ));
     };
     let (word, goal) = bracket_word(sim, finger, kind, amount, &start)?;
-    // The plan on the model.
     let mut states = vec![start];
     let mut a = start;
     for f in &word.flows {
@@ -420,39 +469,135 @@ pub fn bracket_flow(
         }
     }
     let predicted = a;
-    // Poses → joints (thinned to ~path_step of fingertip motion, as reconfiguration does).
-    let arm = sim.arms.arm(finger)?;
+    let l5 = sim.bench.fingers[finger].length;
+    let mut planned_wrist = Vec::with_capacity(states.len());
+    for s in &states {
+        let g = sim.pose_from_alpha(finger, s)?;
+        planned_wrist.push((g * Point3::new(-l5, 0.0, 0.0)).coords.into());
+    }
+    let joints = joint_path(sim, finger, kind, &states);
+    Ok(BracketPlan {
+        word: word.pairs(),
+        start,
+        target: goal.unwrap_or(predicted),
+        predicted,
+        states,
+        planned_wrist,
+        joints,
+    })
+}
+
+/// Poses → joints (thinned to ~path_step of fingertip motion, as reconfiguration does).
+fn joint_path(
+    sim: &Sim,
+    finger: usize,
+    kind: BracketKind,
+    states: &[[f64; 5]],
+) -> std::result::Result<Vec<[f64; 6]>, String> {
+    let arm = sim.arms.arm(finger).map_err(|e| e.to_string())?;
     let mut q_prev = arm.joints();
     let mut path = vec![q_prev];
-    let mut last = sim.pose_from_alpha(finger, &start)?;
+    let Some(first) = states.first() else {
+        return Ok(path);
+    };
+    let mut last = sim
+        .pose_from_alpha(finger, first)
+        .map_err(|e| e.to_string())?;
     for (k, s) in states.iter().enumerate() {
-        let g = sim.pose_from_alpha(finger, s)?;
+        let g = sim.pose_from_alpha(finger, s).map_err(|e| e.to_string())?;
         let moved = (g.translation.vector - last.translation.vector).norm()
             + g.rotation.angle_to(&last.rotation) * 2.0;
         if moved < sim.options.path_step * 0.5 && k + 1 != states.len() {
             continue;
         }
-        let arm = sim.arms.arm(finger)?;
         let q = ik_near(arm, finger, &g, &q_prev).map_err(|e| {
             let local = arm.station().inverse() * g;
-            perr(
-                name,
-                format!(
-                    "robot {} cannot follow the {kind:?} word at sample {k} of {} (contact state \
-                     {s:.3?}, fingertip at {:.2?} in the station frame, turned {:.1?}° from the \
-                     station's axes; joints before {:.1?}°): {e}",
-                    finger + 1,
-                    states.len(),
-                    local.translation.vector.as_slice(),
-                    local.rotation.scaled_axis().map(f64::to_degrees).as_slice(),
-                    q_prev.map(f64::to_degrees),
-                ),
+            format!(
+                "robot {} cannot follow the {kind:?} word at sample {k} of {} (contact state \
+                 {s:.3?}, fingertip at {:.2?} in the station frame, turned {:.1?}° from the \
+                 station's axes; joints before {:.1?}°): {e}",
+                finger + 1,
+                states.len(),
+                local.translation.vector.as_slice(),
+                local.rotation.scaled_axis().map(f64::to_degrees).as_slice(),
+                q_prev.map(f64::to_degrees),
             )
         })?;
+        // A jump between neighbouring samples is a change of IK branch (a wrist flip near a
+        // joint limit): executed as a straight line in joint space it would leave the plan.
+        let jump = (0..6).map(|j| (q[j] - q_prev[j]).abs()).fold(0.0, f64::max);
+        if jump > MAX_SAMPLE_JOINT_STEP {
+            return Err(format!(
+                "robot {} would change IK branch in the {kind:?} word at sample {k} of {} \
+                 (a joint jumps {:.1}°, more than {:.1}°; contact state {s:.3?})",
+                finger + 1,
+                states.len(),
+                jump.to_degrees(),
+                MAX_SAMPLE_JOINT_STEP.to_degrees()
+            ));
+        }
         path.push(q);
         q_prev = q;
         last = g;
     }
+    Ok(path)
+}
+
+/// Largest joint change between neighbouring samples of a bracket path (rad); the samples are
+/// ~`path_step` (0.05 in) of fingertip motion apart, which moves a joint a few degrees at most.
+const MAX_SAMPLE_JOINT_STEP: f64 = 0.25;
+
+/// The largest amount in (0, `amount`] (same sign) whose plan the arm can follow within its
+/// joint limits, by bisection on the plan (`iterations` halvings; `amount` itself if feasible).
+pub fn largest_feasible(
+    sim: &Sim,
+    finger: usize,
+    kind: BracketKind,
+    amount: f64,
+    iterations: usize,
+) -> Result<f64> {
+    if plan_bracket(sim, finger, kind, amount)?.joints.is_ok() {
+        return Ok(amount);
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..iterations {
+        let mid = 0.5 * (lo + hi);
+        if plan_bracket(sim, finger, kind, amount * mid)?
+            .joints
+            .is_ok()
+        {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(amount * lo)
+}
+
+/// Finger `finger` (0-based) executes a bracket motion on the held, still object (§5.12):
+/// [`plan_bracket`], then the safety check, reduction and execution like every motion; the
+/// contact state is measured on the world's true poses before and after. Errors when the arm
+/// cannot follow the plan (nothing moves then).
+pub fn bracket_flow(
+    sim: &mut Sim,
+    finger: usize,
+    kind: BracketKind,
+    amount: f64,
+) -> Result<BracketRun> {
+    let plan = plan_bracket(sim, finger, kind, amount)?;
+    let path = plan
+        .joints
+        .clone()
+        .map_err(|e| perr("bracket verification", e))?;
+    let BracketPlan {
+        word,
+        start,
+        target,
+        predicted,
+        states,
+        planned_wrist,
+        ..
+    } = plan;
     let measured_start = measured_state(sim, finger, &start)?;
     let believed0 = sim.arms.arm(finger)?.believed_fingertip();
     let object0 = sim.world.object_pose();
@@ -485,18 +630,18 @@ pub fn bracket_flow(
         slipped |= s.contacts.get(finger).is_some_and(|c| c.slipping);
     }
     let r_o = sim.bench.object.size;
-    let on_ball = |a: &[f64; 5]| {
-        Vector3::new(a[2].cos() * a[3].cos(), a[2].cos() * a[3].sin(), a[2].sin())
-    };
+    let on_ball =
+        |a: &[f64; 5]| Vector3::new(a[2].cos() * a[3].cos(), a[2].cos() * a[3].sin(), a[2].sin());
     let run = BracketRun {
         kind,
         amount,
         finger,
-        word: word.pairs(),
+        word,
         start,
-        target: goal.unwrap_or(predicted),
+        target,
         predicted,
         planned_states: states,
+        planned_wrist,
         measured_start,
         measured_end,
         predicted_twist_deg: (predicted[4] - start[4]).to_degrees(),

@@ -32,7 +32,7 @@ type Step = (&'static str, fn(&SuiteOptions) -> Result<Section, CliError>);
 
 /// The default suite, in report order.
 fn suite() -> Vec<Step> {
-    use crate::suite::{fuzzy, kinematics, steering, testbed};
+    use crate::suite::{fuzzy, kinematics, steering, testbed, verification};
     vec![
         ("car paths (Figs 4.4-4.6)", steering::car_paths),
         ("sphere on a plane (Figs 4.8-4.10)", steering::sphere_plane),
@@ -41,6 +41,10 @@ fn suite() -> Vec<Step> {
         (
             "bench manipulation (Tables 6.1, 6.4)",
             testbed::manipulation,
+        ),
+        (
+            "verification (Table 5.1, §5.12)",
+            verification::verification,
         ),
     ]
 }

@@ -6,6 +6,7 @@ pub mod fuzzy;
 pub mod kinematics;
 pub mod steering;
 pub mod testbed;
+pub mod verification;
 
 /// Format a number for tables: 4 significant digits, scientific when small.
 pub fn fmt_num(x: f64) -> String {

@@ -158,6 +158,16 @@ fn run_summary(run: &BracketRun) -> serde_json::Value {
     })
 }
 
+/// How much the held ball moved during a run, and the word's length.
+fn motion_note(run: &BracketRun) -> String {
+    format!(
+        "ball moved {:.4} in, {:.3}°; {} flows",
+        run.object_motion.0,
+        run.object_motion.1,
+        run.word.len()
+    )
+}
+
 fn fmt_state(a: &[f64; 5]) -> String {
     format!(
         "({:.4}, {:.4}, {:.4}, {:.4}, {:.3}°)",
@@ -292,36 +302,27 @@ pub fn verification(opts: &SuiteOptions) -> Result<Section, CliError> {
             g4.measured_end[2] - g4.measured_start[2]
         ),
         "Fig 5.25 (wrist path only)".into(),
-        format!(
-            "ball moved {:.4} in, {:.3}°; {} flows",
-            g4.object_motion.0,
-            g4.object_motion.1,
-            g4.word.len()
-        ),
+        motion_note(&g4),
     ]);
     rows.push(vec![
         format!("§5.12: flow along g5, h5 = {a_5}"),
-        match &g5_refused {
-            Some(why) => format!(
-                "refused before moving: {why}. Largest h5 the wrist can follow: {:.4}; there Δv_o \
-                 {:.4} predicted, {:.4} achieved",
-                g5.amount,
-                g5.predicted[3] - g5.start[3],
-                g5.measured_end[3] - g5.measured_start[3]
-            ),
-            None => format!(
+        {
+            let dv = format!(
                 "Δv_o {:.4} predicted, {:.4} achieved",
                 g5.predicted[3] - g5.start[3],
                 g5.measured_end[3] - g5.measured_start[3]
-            ),
+            );
+            match &g5_refused {
+                Some(why) => format!(
+                    "refused before moving: {why}. Largest h5 the wrist can follow: {:.4}; \
+                     there {dv}",
+                    g5.amount
+                ),
+                None => dv,
+            }
         },
         "Fig 5.26 (wrist path only; executed on the robots)".into(),
-        format!(
-            "ball moved {:.4} in, {:.3}°; {} flows",
-            g5.object_motion.0,
-            g5.object_motion.1,
-            g5.word.len()
-        ),
+        motion_note(&g5),
     ]);
 
     // Figures.

@@ -428,7 +428,7 @@ pub fn verification(opts: &SuiteOptions) -> Result<Section, CliError> {
         "What differs: the index measures how far the fingers go in at the force where the \
          fuzzy loop stops (the sensors' largest reading, ≈1.8–3 V here), so it orders objects by \
          compliance only where that force is alike. On the balls it is of the same order (the \
-         soft ball ≈2.1–2.4 lbf per finger, the stiffer ≈0.7–1 lbf) and the soft ball's index is \
+         soft ball ≈2–2.5 lbf per finger, the stiffer ≈0.7–1 lbf) and the soft ball's index is \
          far above the stiffer one's; on the soft ball one or two fingers per trial run to the \
          loop's 40-round cap with |Δx| still above 0.05 in (the table counts the trials in \
          which every finger settled); the grasp holds. On the rigid cube the loop does not \

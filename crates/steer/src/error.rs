@@ -65,6 +65,21 @@ pub enum SteerError {
     /// A planner (RRT) found no path.
     #[error("no path: {0}")]
     NoPath(String),
+    /// A stratified system file or model is unusable (what is wrong, where).
+    #[error("stratified system {0}")]
+    Stratified(String),
+    /// The strata-decoupling test (Eq 3.10–3.11) failed: planning on the lowest stratum with
+    /// borrowed fields is not valid.
+    #[error(
+        "'{system}' is not strata-decoupled (Eq 3.10-3.11 need these to hold): {}",
+        failures.join("; ")
+    )]
+    NotDecoupled {
+        /// The system's name.
+        system: String,
+        /// The failing checks (stratum: bracket or derivative).
+        failures: Vec<String>,
+    },
     /// The free-algebra computation in `lie` failed (basis too large, not a group element, …).
     #[error("free Lie algebra: {0}")]
     Lie(#[from] lie::LieError),

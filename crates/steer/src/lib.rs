@@ -9,7 +9,9 @@
 //! motions, §5.5 reductions, a word's group element), [`system`] (what a planner needs from a
 //! system), [`lie_system`] (a `lie` system as one, with its chart), [`exec`] (ODE execution),
 //! [`supci`] (extended system, fictitious inputs, passes, iteration), [`local`] (the steering
-//! function), [`rrt`] (a planner using it), [`examples`] (the dissertation's runs).
+//! function), [`rrt`] (a planner using it), [`stratified`] (stratified systems, the
+//! strata-decoupling test, lowest-stratum planning and gaits, §3.4, Eq 3.10–3.11), [`examples`]
+//! (the dissertation's runs).
 
 pub mod error;
 pub mod examples;
@@ -17,6 +19,7 @@ pub mod exec;
 pub mod lie_system;
 pub mod local;
 pub mod rrt;
+pub mod stratified;
 pub mod supci;
 pub mod system;
 pub mod word;

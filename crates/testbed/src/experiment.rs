@@ -65,6 +65,23 @@ pub enum ProcedureSpec {
     },
     /// The slip check alone (appendix C.10).
     CheckSlip,
+    /// Finger gaiting (issue #10, `crate::gaiting`): rotate a step with four fingers, then lift,
+    /// reposition and replace each finger in turn, check slip; repeat to the target.
+    Gaiting {
+        /// Rotation axis (palm frame).
+        axis: [f64; 3],
+        /// Target rotation, degrees.
+        target: f64,
+        /// Rotation per step, degrees.
+        #[serde(default = "default_step")]
+        step: f64,
+        /// Contact model in the fixed-point constraint.
+        #[serde(default = "default_model")]
+        model: ContactModel,
+        /// Retraction of a lifted fingertip along the contact normal, in.
+        #[serde(default = "crate::gaiting::default_retract")]
+        retract: f64,
+    },
 }
 
 fn default_step() -> f64 {
@@ -172,6 +189,21 @@ impl Experiment {
                     )
                     .map(|_| ()),
                 ProcedureSpec::CheckSlip => sim.check_slip().map(|_| ()),
+                ProcedureSpec::Gaiting {
+                    axis,
+                    target,
+                    step,
+                    model,
+                    retract,
+                } => sim
+                    .gaiting(
+                        &Vector3::from(*axis),
+                        target.to_radians(),
+                        step.to_radians(),
+                        *model,
+                        *retract,
+                    )
+                    .map(|_| ()),
             };
             progress(k + 1, total, &format!("{p:?}"));
             if let Err(e) = r {

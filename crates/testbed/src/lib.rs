@@ -8,6 +8,7 @@ pub mod bench;
 pub mod compliance;
 pub mod error;
 pub mod experiment;
+pub mod gaiting;
 pub mod log;
 pub mod metrics;
 pub mod procedures;

@@ -51,6 +51,11 @@ pub struct Metrics {
     pub step_wall_times: Vec<f64>,
     /// World steps logged.
     pub steps: usize,
+    /// Rotation of the true object about the commanded axis from the end of the lift to the
+    /// end of the run, degrees, accumulated step by step (unwrapped: a full turn reads 360, where
+    /// `achieved_rotation_deg`, the angle of the net rotation, reads 0). Added for issue #10.
+    #[serde(default)]
+    pub rotation_about_axis_deg: Option<f64>,
 }
 
 fn rot(m: &[[f64; 4]; 4]) -> UnitQuaternion<f64> {
@@ -114,10 +119,33 @@ pub fn metrics(log: &RunLog) -> Metrics {
         let c = Vector3::from(c).normalize();
         m.axis_error_deg = Some(a.angle(&c).to_degrees());
     }
+    m.rotation_about_axis_deg = axis.and_then(|c| unwrapped_rotation(log, start, c));
     if let Some(d) = log.first_drop() {
         m.dropped = true;
         m.drop_time = Some(d.time);
         m.drop_phase = Some(d.phase.clone());
     }
     m
+}
+
+/// Σ over consecutive logged steps from `start` of the incremental object rotation projected on
+/// the unit `axis` (the signed angle about it), degrees.
+fn unwrapped_rotation(
+    log: &RunLog,
+    start: Option<&crate::log::StepRecord>,
+    axis: [f64; 3],
+) -> Option<f64> {
+    let c = Vector3::from(axis).try_normalize(1e-12)?;
+    let from = start.map(|s| s.time).unwrap_or(0.0);
+    let mut total = 0.0;
+    let mut prev: Option<UnitQuaternion<f64>> = None;
+    for s in log.steps.iter().filter(|s| s.time >= from) {
+        let q = rot(&s.object);
+        if let Some(p) = prev {
+            let d = q * p.inverse();
+            total += d.scaled_axis().dot(&c);
+        }
+        prev = Some(q);
+    }
+    Some(total.to_degrees())
 }

@@ -153,7 +153,7 @@ pub struct Sim {
     pair: ContactPair,
     /// Believed fingertip poses (palm) of the grasp after the lift: what reconfiguration returns
     /// the fingers to.
-    grasp_tips: Vec<Isometry3<f64>>,
+    pub(crate) grasp_tips: Vec<Isometry3<f64>>,
     /// True fingertip poses at the same moment (for the return error, §6.2.2).
     grasp_true: Vec<Isometry3<f64>>,
     /// Believed contact coordinates per finger (open loop).
@@ -172,7 +172,7 @@ pub struct Sim {
 /// Joint path per arm (None: the arm holds).
 pub type Paths = Vec<Option<Vec<[f64; 6]>>>;
 
-fn perr(procedure: &str, e: impl std::fmt::Display) -> TestbedError {
+pub(crate) fn perr(procedure: &str, e: impl std::fmt::Display) -> TestbedError {
     TestbedError::Procedure {
         procedure: procedure.into(),
         message: e.to_string(),
@@ -241,7 +241,7 @@ impl Sim {
 
     /// Straight fingertip path (palm frame, orientation held) from the believed pose of arm `i`
     /// to `to`, as joints by IK (the branch closest to the previous point).
-    fn line_path(&self, i: usize, to: &Isometry3<f64>) -> Result<Vec<[f64; 6]>> {
+    pub(crate) fn line_path(&self, i: usize, to: &Isometry3<f64>) -> Result<Vec<[f64; 6]>> {
         let arm = self.arms.arm(i)?;
         let from = arm.believed_fingertip();
         let d = (to.translation.vector - from.translation.vector).norm();
@@ -1178,7 +1178,7 @@ fn rk4(pair: &ContactPair, a: &[f64; 5], vel: &[f64; 6], h: f64) -> contact::Res
 }
 
 /// Pad paths to one length (the shorter ones hold their last point), so arms move together.
-fn equalise(paths: &mut Paths) {
+pub(crate) fn equalise(paths: &mut Paths) {
     let len = paths.iter().flatten().map(Vec::len).max().unwrap_or(0);
     for p in paths.iter_mut().flatten() {
         // Resample to `len` points by index interpolation.

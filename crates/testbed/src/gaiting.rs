@@ -1,0 +1,268 @@
+//! Finger gaiting on the simulated bench: the stratified alternative to Lie-bracket
+//! reconfiguration (§3.4 Eq 3.10, §6.5, [GB02]; issue #10).
+//!
+//! One gait step: rotate the object by a step with all four fingers holding (fixed point,
+//! Eq 3.20: the lowest stratum S_1234), then for each finger in turn leave the lowest stratum
+//! for the stratum where the other three hold (retract the fingertip along the contact normal),
+//! move the finger in free space back above its grasp location (the finger's motion on that
+//! stratum), put it down on the line of centres (back to S_1234) and re-squeeze it with the
+//! fuzzy controller (§5.3, appendix C.11); after the four visits the slip check runs on every
+//! finger (appendix C.10). Steps repeat until the target rotation is reached, a rotation stops
+//! short or the object drops. The world does not know the plan: while a finger is lifted the
+//! other three carry the ball through their compliant contacts, and if they cannot the ball
+//! slips or falls (decision 0670).
+
+use nalgebra::{Isometry3, Point3, Translation3, Vector3};
+
+use contact::ContactModel;
+
+use crate::error::Result;
+use crate::log::ProcedureRecord;
+use crate::procedures::{equalise, perr, Motion, Paths, Sim};
+use crate::world::Status;
+
+/// Default retraction of a lifted fingertip along the contact normal, in: enough to clear the
+/// compliant overlap (a few tenths of an inch at the squeeze) with margin.
+pub fn default_retract() -> f64 {
+    1.0
+}
+
+/// What the gait did while one finger was off the object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Visit {
+    /// Which finger was lifted (0-based).
+    pub finger: usize,
+    /// The world's status with the finger lifted (three fingers holding).
+    pub lifted_status: Status,
+    /// Object rotation during the visit (lift → re-squeeze), degrees.
+    pub rotation_deg: f64,
+    /// Fuzzy iterations of the re-squeeze.
+    pub squeeze_iterations: usize,
+}
+
+impl Sim {
+    /// Move finger `i` alone along a straight fingertip path to `to`; returns the command counts.
+    fn move_finger(
+        &mut self,
+        i: usize,
+        to: &Isometry3<f64>,
+        phase: &str,
+    ) -> Result<(usize, usize)> {
+        let mut paths: Paths = vec![None; self.arms.len()];
+        let from = self.arms.arm(i)?.believed_fingertip();
+        let path = self.gait_path(i, to).map_err(|e| {
+            perr(
+                phase,
+                format!(
+                    "{e} (from {:.3?} to {:.3?}, palm frame)",
+                    from.translation.vector.as_slice(),
+                    to.translation.vector.as_slice()
+                ),
+            )
+        })?;
+        paths[i] = Some(path);
+        equalise(&mut paths);
+        self.execute(phase, &paths)
+    }
+
+    /// Straight fingertip path from the believed pose of arm `i` to `to` with `to`'s
+    /// orientation held, as joints by the analytic IK (§5.11; each point's solution by the
+    /// dissertation's branch rule near the arm's current joints). The gait never turns a finger,
+    /// so the orientation is not interpolated: a slerp between two orientations 1e−6 rad apart
+    /// (the encoders' quantisation) can return a quaternion slightly off unit length, whose
+    /// rotation matrix the PUMA IK rejects ("inconsistent radii in a subproblem").
+    fn gait_path(&self, i: usize, to: &Isometry3<f64>) -> Result<Vec<[f64; 6]>> {
+        let arm = self.arms.arm(i)?;
+        let from = arm.believed_fingertip();
+        let d = (to.translation.vector - from.translation.vector).norm();
+        let n = ((d / self.options.path_step).ceil() as usize).max(1);
+        let mut out = Vec::with_capacity(n + 1);
+        out.push(arm.joints());
+        for k in 1..=n {
+            let s = k as f64 / n as f64;
+            let p = from.translation.vector.lerp(&to.translation.vector, s);
+            let g = Isometry3::from_parts(Translation3::from(p), to.rotation);
+            let q = self.arms.ik(i, &g).map_err(|e| {
+                perr(
+                    "gaiting",
+                    format!("{e} at point {k} of {n} ({:.4?})", p.as_slice()),
+                )
+            })?;
+            out.push(q);
+        }
+        Ok(out)
+    }
+
+    /// The unit normal at finger `i`'s believed fingertip pose `g`: from the believed object
+    /// centre to the fingertip sphere's centre (`g · (−r_f, 0, 0)`, §5.4).
+    fn outward_normal(&self, i: usize, g: &Isometry3<f64>) -> Result<Vector3<f64>> {
+        let r_f = self
+            .bench
+            .fingers
+            .get(i)
+            .map(|f| f.radius)
+            .ok_or_else(|| perr("gaiting", format!("no finger {}", i + 1)))?;
+        let centre = g * Point3::new(-r_f, 0.0, 0.0);
+        let d = centre.coords - self.object_believed.translation.vector;
+        let n = d.norm();
+        if !(n > 1e-9) {
+            return Err(perr(
+                "gaiting",
+                format!(
+                    "finger {} sits at the object's centre; expected it on the surface",
+                    i + 1
+                ),
+            ));
+        }
+        Ok(d / n)
+    }
+
+    /// One stratum visit (Eq 3.10 with one finger): lift finger `i` by `retract` along its
+    /// normal (S_1234 → the stratum of the other three), move it in free space to `retract`
+    /// above its grasp pose, put it down there (→ S_1234) and re-squeeze it (fuzzy adjustment).
+    /// Returns the visit and the command counts.
+    pub fn gait_finger(&mut self, i: usize, retract: f64) -> Result<(Visit, usize, usize)> {
+        if !(retract.is_finite() && retract > 0.0) {
+            return Err(perr(
+                "gaiting",
+                format!("retract {retract} in; expected a positive distance"),
+            ));
+        }
+        let grasp_pose = *self.grasp_tips.get(i).ok_or_else(|| {
+            perr(
+                "gaiting",
+                format!(
+                    "finger {} has no grasp pose; acquire the object first",
+                    i + 1
+                ),
+            )
+        })?;
+        let q0 = self.world.object_pose().rotation;
+        let (mut before, mut after) = (0, 0);
+        let now = self.arms.arm(i)?.believed_fingertip();
+        // Back to the grasp location with the orientation the finger has now (the finger only
+        // translates during a visit).
+        let grasp = Isometry3::from_parts(grasp_pose.translation, now.rotation);
+        let n_now = self.outward_normal(i, &now)?;
+        let lifted = Translation3::from(n_now * retract) * now;
+        let (b, a) = self.move_finger(i, &lifted, &format!("gait: lift finger {}", i + 1))?;
+        before += b;
+        after += a;
+        let lifted_status = self.world.status();
+        let mut visit = Visit {
+            finger: i,
+            lifted_status,
+            rotation_deg: 0.0,
+            squeeze_iterations: 0,
+        };
+        if !self.world.dropped() {
+            let n_grasp = self.outward_normal(i, &grasp)?;
+            let above = Translation3::from(n_grasp * retract) * grasp;
+            let (b, a) = self.move_finger(i, &above, &format!("gait: move finger {}", i + 1))?;
+            before += b;
+            after += a;
+        }
+        if !self.world.dropped() {
+            let (b, a) = self.move_finger(i, &grasp, &format!("gait: place finger {}", i + 1))?;
+            before += b;
+            after += a;
+        }
+        if !self.world.dropped() {
+            let (b, a, it) = self.adjust_finger(i, &format!("gait: squeeze finger {}", i + 1))?;
+            before += b;
+            after += a;
+            visit.squeeze_iterations = it;
+        }
+        visit.rotation_deg = self.world.object_pose().rotation.angle_to(&q0).to_degrees();
+        Ok((visit, before, after))
+    }
+
+    /// Finger gaiting (module docs): repeat {fixed-point rotation by `step` about `axis`, a
+    /// stratum visit of each finger in turn, the slip check} until `target` (rad) is reached, a
+    /// rotation stops short or the object drops.
+    pub fn gaiting(
+        &mut self,
+        axis: &Vector3<f64>,
+        target: f64,
+        step: f64,
+        model: ContactModel,
+        retract: f64,
+    ) -> Result<ProcedureRecord> {
+        let name = "gaiting";
+        if !(step.is_finite() && step > 0.0 && target.is_finite() && target > 0.0) {
+            return Err(perr(
+                name,
+                format!("step {step} and target {target} must be positive"),
+            ));
+        }
+        let mut rec = ProcedureRecord::new(name);
+        rec.target = target;
+        rec.axis = Some([axis.x, axis.y, axis.z]);
+        rec.model = Some(format!("{model:?}"));
+        let mut done = 0.0;
+        let mut stop = "reached the target".to_string();
+        'steps: while done < target - 1e-9 && !self.world.dropped() {
+            let t0 = std::time::Instant::now();
+            let this = step.min(target - done);
+            let r = self.fixed_point(Motion::Rotation, axis, this, model)?;
+            rec.commands_before += r.commands_before;
+            rec.commands_after += r.commands_after;
+            done += r.achieved;
+            if self.world.dropped() {
+                stop = format!("dropped during rotation at {:.1}°", done.to_degrees());
+                break;
+            }
+            if r.achieved < this - 1e-9 {
+                stop = format!("rotation stopped at {:.1}°: {}", done.to_degrees(), r.stop);
+                break;
+            }
+            for i in 0..self.arms.len() {
+                let (v, b, a) = match self.gait_finger(i, retract) {
+                    Ok(x) => x,
+                    Err(e) => {
+                        stop = format!(
+                            "gait of finger {} failed at {:.1}°: {e}",
+                            i + 1,
+                            done.to_degrees()
+                        );
+                        break 'steps;
+                    }
+                };
+                rec.commands_before += b;
+                rec.commands_after += a;
+                rec.notes.push(format!(
+                    "{:.1}°: finger {} lifted, the other three {:?}; object turned {:.2}° during \
+                     the visit; re-squeezed in {} fuzzy iterations",
+                    done.to_degrees(),
+                    i + 1,
+                    v.lifted_status,
+                    v.rotation_deg,
+                    v.squeeze_iterations
+                ));
+                if self.world.dropped() {
+                    stop = format!(
+                        "dropped while finger {} was lifted after {:.1}°",
+                        i + 1,
+                        done.to_degrees()
+                    );
+                    break 'steps;
+                }
+            }
+            let (b, a) = self.check_slip()?;
+            rec.commands_before += b;
+            rec.commands_after += a;
+            if self.world.dropped() {
+                stop = format!(
+                    "dropped while checking slip after {:.1}°",
+                    done.to_degrees()
+                );
+                break;
+            }
+            rec.step_wall_times.push(t0.elapsed().as_secs_f64());
+        }
+        rec.achieved = done;
+        rec.stop = stop;
+        self.log.procedures.push(rec.clone());
+        Ok(rec)
+    }
+}

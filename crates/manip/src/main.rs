@@ -34,6 +34,8 @@ enum Command {
     Fuzzy(cmd::fuzzy::Args),
     /// Steer a driftless system between two states with SUPCI (§3.3, §4.1.7).
     Steer(cmd::steer::Args),
+    /// Stratified planning: the strata-decoupling test, a gait of stratum visits (§3.4).
+    Strata(cmd::strata::Args),
 }
 
 fn main() {
@@ -47,6 +49,7 @@ fn main() {
         Command::Ik(args) => cmd::ik::run(&args),
         Command::Fuzzy(args) => cmd::fuzzy::run(&args),
         Command::Steer(args) => cmd::steer::run(&args),
+        Command::Strata(args) => cmd::strata::run(&args),
     };
     if let Err(e) = result {
         eprintln!("manip: {e}");

@@ -8,6 +8,7 @@ pub mod ik;
 pub mod lie;
 pub mod run;
 pub mod steer;
+pub mod strata;
 
 use crate::error::CliError;
 

@@ -343,6 +343,22 @@ fn sys_err(origin: &str, msg: impl Into<String>) -> SteerError {
     SteerError::Stratified(format!("{origin}: {}", msg.into()))
 }
 
+/// An error if `name` is among `seen` (a `what` declared twice).
+fn unique<'a>(
+    origin: &str,
+    what: &str,
+    name: &str,
+    mut seen: impl Iterator<Item = &'a String>,
+) -> Result<(), SteerError> {
+    if seen.any(|n| n == name) {
+        return Err(sys_err(
+            origin,
+            format!("{what} '{name}' is declared twice"),
+        ));
+    }
+    Ok(())
+}
+
 /// Variables substituted (`Some(e)`) or renumbered (`Var(j) → Var(map[j])`).
 fn substitute(e: &Expr, with: &dyn Fn(usize) -> Expr) -> Expr {
     match e {
@@ -457,12 +473,12 @@ impl StratifiedSystem {
                 Expr::Var(i) => Some(i),
                 _ => None,
             };
-            if contacts.iter().any(|k: &Contact| k.name == c.name) {
-                return Err(sys_err(
-                    origin,
-                    format!("contact '{}' is declared twice", c.name),
-                ));
-            }
+            unique(
+                origin,
+                "contact",
+                &c.name,
+                contacts.iter().map(|k: &Contact| &k.name),
+            )?;
             contacts.push(Contact {
                 name: c.name.clone(),
                 gap,
@@ -510,12 +526,12 @@ impl StratifiedSystem {
                 .enumerate()
                 .map(|(j, ff)| parse_field(ff, &format!("{} transition {}", s.name, j + 1)))
                 .collect::<Result<Vec<_>, _>>()?;
-            if strata.iter().any(|t: &Stratum| t.name == s.name) {
-                return Err(sys_err(
-                    origin,
-                    format!("stratum '{}' is declared twice", s.name),
-                ));
-            }
+            unique(
+                origin,
+                "stratum",
+                &s.name,
+                strata.iter().map(|t: &Stratum| &t.name),
+            )?;
             strata.push(Stratum {
                 name: s.name.clone(),
                 contacts: cs,
@@ -642,6 +658,15 @@ impl StratifiedSystem {
             .iter()
             .map(|&k| self.contacts[k].gap.eval(x, &self.param_values).abs())
             .fold(0.0, f64::max)
+    }
+
+    /// (name, value) of every parameter.
+    fn params(&self) -> Vec<(String, f64)> {
+        self.param_names
+            .iter()
+            .cloned()
+            .zip(self.param_values.iter().copied())
+            .collect()
     }
 
     /// Name.
@@ -880,12 +905,7 @@ impl StratifiedSystem {
             fields.push(nf.field.components().to_vec());
             names.push(label);
         }
-        let params: Vec<(String, f64)> = self
-            .param_names
-            .iter()
-            .cloned()
-            .zip(self.param_values.iter().copied())
-            .collect();
+        let params = self.params();
         let sys = System::from_fields(
             &format!("{} (full)", self.name),
             &self.state,
@@ -986,12 +1006,7 @@ impl StratifiedSystem {
             }
         }
         let state: Vec<String> = keep.iter().map(|&i| self.state[i].clone()).collect();
-        let params: Vec<(String, f64)> = self
-            .param_names
-            .iter()
-            .cloned()
-            .zip(self.param_values.iter().copied())
-            .collect();
+        let params = self.params();
         let sys = System::from_fields(
             &format!("{} on {}", self.name, bottom.name),
             &state,

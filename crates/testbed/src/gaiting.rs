@@ -105,7 +105,7 @@ impl Sim {
         let centre = g * Point3::new(-r_f, 0.0, 0.0);
         let d = centre.coords - self.object_believed.translation.vector;
         let n = d.norm();
-        if !(n > 1e-9) {
+        if n.is_nan() || n <= 1e-9 {
             return Err(perr(
                 "gaiting",
                 format!(

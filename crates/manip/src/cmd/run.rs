@@ -32,12 +32,13 @@ type Step = (&'static str, fn(&SuiteOptions) -> Result<Section, CliError>);
 
 /// The default suite, in report order.
 fn suite() -> Vec<Step> {
-    use crate::suite::{fuzzy, kinematics, steering, testbed};
+    use crate::suite::{fuzzy, kinematics, steering, stratified, testbed};
     vec![
         ("car paths (Figs 4.4-4.6)", steering::car_paths),
         ("sphere on a plane (Figs 4.8-4.10)", steering::sphere_plane),
         ("fuzzy controller (Fig 5.8)", fuzzy::slip_controllers),
         ("PUMA circle (Fig 5.23)", kinematics::puma_circle),
+        ("stratified gripper (Fig 3.2)", stratified::gripper),
         (
             "bench manipulation (Tables 6.1, 6.4)",
             testbed::manipulation,

@@ -5,6 +5,7 @@
 pub mod fuzzy;
 pub mod kinematics;
 pub mod steering;
+pub mod stratified;
 pub mod testbed;
 
 /// Format a number for tables: 4 significant digits, scientific when small.

@@ -5,6 +5,7 @@
 pub mod fuzzy;
 pub mod kinematics;
 pub mod steering;
+pub mod stratified;
 pub mod testbed;
 pub mod verification;
 

@@ -65,6 +65,50 @@ pub struct ProcedureOptions {
     pub flow_step: f64,
     /// Link capsules of the collision test.
     pub capsules: CapsuleRadii,
+    /// How the closed loop turns sensor readings into contact coordinates.
+    pub closed: ClosedLoopSettings,
+}
+
+/// The closed loop's contact estimate (decision 0661). Each finger keeps its own estimate of
+/// where the object's centre is *in that finger's believed kinematics*: the measured contact
+/// point on the fingertip (force centroid, appendix C.9) fixes the direction from the believed
+/// fingertip centre to the object's centre, the grasp's squeeze fixes the distance. A joint
+/// zero offset acts near one configuration like a fixed rigid error of the arm, so rolling
+/// planned about that centre and run through the believed kinematics rolls the true fingertip
+/// about the true centre (to first order). The estimate only corrects the kinematic one: a
+/// reading counts when its total exceeds `min_volts` and its centroid lies inside `edge` of the
+/// centroid's range (the centroid cannot leave the rectangle through the sensor centres, so a
+/// contact near or off the grid's edge reads as the edge); a counted reading moves the centre
+/// by `weight` of its residual, at most `max_correction` per reading.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ClosedLoopSettings {
+    /// Share of a reading's residual taken per reading (0–1).
+    pub weight: f64,
+    /// Largest correction of a finger's centre estimate per reading, in.
+    pub max_correction: f64,
+    /// Largest accepted |centroid| as a share of the centroid's range (s along u, 2s along v).
+    pub edge: f64,
+    /// Smallest total reading (V) that counts.
+    pub min_volts: f64,
+    /// Re-plans of a finger's roll-back after its first plan ran (each from a new reading).
+    pub replans: usize,
+    /// Re-plan when the new estimate is further than this from the goal (rad, largest of the
+    /// four surface coordinates).
+    pub replan_tolerance: f64,
+}
+
+impl Default for ClosedLoopSettings {
+    fn default() -> Self {
+        Self {
+            weight: 0.5,
+            max_correction: 0.1,
+            edge: 0.8,
+            min_volts: 0.2,
+            replans: 1,
+            replan_tolerance: 0.02,
+        }
+    }
 }
 
 /// Settings of the fuzzy adjustment loop.
@@ -75,6 +119,13 @@ pub struct AdjustSettings {
     pub tolerance: f64,
     /// Iteration cap.
     pub max_iterations: usize,
+    /// Factor on a finger's step each time its Δx changes sign (1: the dissertation's plain
+    /// loop). A reversal means the finger has bracketed the position where the controller's
+    /// output crosses zero; shrinking the step then bisects that bracket instead of jumping
+    /// across it again (decision 0660: with a stiff contact the force reading jumps from 0 to
+    /// ~3.5 V within a few hundredths of an inch, and the plain loop oscillated 0–3.6 V until
+    /// its cap).
+    pub reversal_gain: f64,
 }
 
 impl Default for AdjustSettings {
@@ -82,6 +133,7 @@ impl Default for AdjustSettings {
         Self {
             tolerance: 0.05,
             max_iterations: 40,
+            reversal_gain: 0.5,
         }
     }
 }
@@ -104,6 +156,7 @@ impl Default for ProcedureOptions {
             steer_critical_distance: Some(0.01),
             flow_step: 0.005,
             capsules: CapsuleRadii::default(),
+            closed: ClosedLoopSettings::default(),
         }
     }
 }
@@ -167,6 +220,9 @@ pub struct Sim {
     goals: Vec<Option<[f64; 5]>>,
     /// Total rotation commanded so far (rad) and its axis.
     pub commanded_rotation: f64,
+    /// Per finger: the closed loop's correction of the object's centre in that finger's believed
+    /// kinematics (palm frame, in; zero in open loop). See [`ClosedLoopSettings`].
+    pub centre_offsets: Vec<Vector3<f64>>,
 }
 
 /// Joint path per arm (None: the arm holds).
@@ -221,6 +277,7 @@ impl Sim {
             phase: "start".into(),
             goals: vec![None; n],
             commanded_rotation: 0.0,
+            centre_offsets: vec![Vector3::zeros(); n],
         };
         sim.step_world()?;
         Ok(sim)
@@ -396,6 +453,10 @@ impl Sim {
         let n = self.arms.len();
         let mut active = vec![true; n];
         let mut rounds = vec![0usize; n];
+        // Per finger: the step factor and the sign of its last Δx (decision 0660).
+        let mut gain = vec![1.0f64; n];
+        let mut last_sign = vec![0.0f64; n];
+        let reversal = self.options.adjust.reversal_gain.clamp(0.0, 1.0);
         let mut scratch = self.controller.scratch();
         let (mut before, mut after) = (0, 0);
         for _ in 0..self.options.adjust.max_iterations {
@@ -411,10 +472,17 @@ impl Sim {
                 let g = arm.believed_fingertip();
                 let x = (arm.station().inverse() * g).translation.vector.x;
                 let force = Sensors::max_volts(&self.readings[i]);
-                let dx = self
+                let raw = self
                     .controller
                     .dx(force, x, &mut scratch)
                     .map_err(|e| perr(phase, e))?;
+                if raw != 0.0 && last_sign[i] != 0.0 && raw.signum() != last_sign[i] {
+                    gain[i] *= reversal;
+                }
+                if raw != 0.0 {
+                    last_sign[i] = raw.signum();
+                }
+                let dx = raw * gain[i];
                 let to = g * Isometry3::translation(dx, 0.0, 0.0);
                 paths[i] = Some(self.line_path(i, &to)?);
                 rounds[i] += 1;
@@ -463,6 +531,7 @@ impl Sim {
         self.alpha.clear();
         self.r_c.clear();
         self.centre_distance.clear();
+        self.centre_offsets = vec![Vector3::zeros(); n];
         let r_o = self.bench.object.size;
         for i in 0..n {
             let arm = self.arms.arm(i)?;
@@ -499,7 +568,7 @@ impl Sim {
         let p = p * (self.centre_distance[i] / p.norm().max(1e-12));
         let g_of = Isometry3::from_parts(Translation3::from(p), g.rotation * self.r_c[i]);
         let r_f = self.bench.fingers[i].radius;
-        Ok(self.object_believed * g_of * Isometry3::translation(r_f, 0.0, 0.0))
+        Ok(self.object_for(i) * g_of * Isometry3::translation(r_f, 0.0, 0.0))
     }
 
     /// Contact coordinates whose finger pose is `g_pf` (palm), near `guess`: the contact point on
@@ -512,7 +581,7 @@ impl Sim {
     ) -> Result<[f64; 5]> {
         let r_f = self.bench.fingers[i].radius;
         let r_o = self.bench.object.size;
-        let g_of = self.object_believed.inverse() * g_pf * Isometry3::translation(-r_f, 0.0, 0.0);
+        let g_of = self.object_for(i).inverse() * g_pf * Isometry3::translation(-r_f, 0.0, 0.0);
         let p = g_of.translation.vector.normalize();
         let (u_o, v_o) = Surface::Sphere { r: r_o }
             .inverse(&(p * r_o), (guess[2], guess[3]))
@@ -561,43 +630,95 @@ impl Sim {
         Ok(best)
     }
 
-    /// Closed loop: contact coordinates from the sensors (§5.4): the finger's (u_f, v_f) from the
-    /// force centroid, the object's (u_o, v_o) from Eq 5.1 with the believed kinematics and
-    /// object pose, ψ from the believed orientations. Falls back to the kinematic estimate when
-    /// no sensor reads anything.
-    fn alpha_measured(&self, i: usize, guess: &[f64; 5]) -> Result<[f64; 5]> {
-        let arm = self.arms.arm(i)?;
-        let g = arm.believed_fingertip();
-        let kin = self.alpha_from_pose(i, &g, guess)?;
-        let Some([cu, cv]) = self.sensors.locate(&self.readings[i]) else {
-            return Ok(kin);
+    /// The object's pose as finger `i`'s reconfiguration sees it: the believed pose moved by the
+    /// finger's closed-loop centre correction.
+    fn object_for(&self, i: usize) -> Isometry3<f64> {
+        let d = self
+            .centre_offsets
+            .get(i)
+            .copied()
+            .unwrap_or_else(Vector3::zeros);
+        Translation3::from(d) * self.object_believed
+    }
+
+    /// Closed loop (§5.4, decision 0661): fold finger `i`'s latest reading into its estimate of
+    /// the object's centre ([`ClosedLoopSettings`]). The sensor chart (arc lengths along the
+    /// fingertip's z and y, appendix C.9) gives the contact point on the fingertip, hence the
+    /// direction from the believed fingertip centre to the object's centre; the grasp's centre
+    /// distance gives the distance. Returns the accepted centroid or why the reading was not used.
+    fn sense_centre(&mut self, i: usize) -> Result<std::result::Result<[f64; 2], String>> {
+        let set = self.options.closed;
+        let readings = self.readings[i];
+        let total: f64 = readings.iter().sum();
+        if total.is_nan() || total < set.min_volts {
+            return Ok(Err(format!(
+                "total reading {total:.3} V below {:.2} V",
+                set.min_volts
+            )));
+        }
+        let Some([cu, cv]) = self.sensors.locate(&readings) else {
+            return Ok(Err("no centroid".into()));
         };
+        let s = self.bench.sensors.spacing;
+        if cu.abs() > set.edge * s || cv.abs() > set.edge * 2.0 * s {
+            return Ok(Err(format!(
+                "centroid ({cu:.3}, {cv:.3}) in at the grid's edge (|u| ≤ {:.3}, |v| ≤ {:.3} accepted)",
+                set.edge * s,
+                set.edge * 2.0 * s
+            )));
+        }
+        let g = self.arms.arm(i)?.believed_fingertip();
         let r_f = self.bench.fingers[i].radius;
-        let r_o = self.bench.object.size;
-        // Sensor chart (arc lengths along the fingertip's z and y) → contact point on the finger
-        // (fingertip frame f), then in the model's finger frame.
-        let (uf_arc, vf_arc) = (cu / r_f, cv / r_f);
+        let (ua, va) = (cu / r_f, cv / r_f);
         let p_f = Vector3::new(
-            r_f * uf_arc.cos() * vf_arc.cos() - r_f,
-            r_f * uf_arc.cos() * vf_arc.sin(),
-            r_f * uf_arc.sin(),
+            r_f * ua.cos() * va.cos() - r_f,
+            r_f * ua.cos() * va.sin(),
+            r_f * ua.sin(),
         );
-        let p_palm = g * Point3::from(p_f);
-        let p_o = self.object_believed.inverse() * p_palm;
-        let dir = p_o.coords.normalize();
-        let (u_o, v_o) = Surface::Sphere { r: r_o }
-            .inverse(&(dir * r_o), (guess[2], guess[3]))
-            .map_err(|e| perr("contact coordinates", e))?;
-        let g_of = self.object_believed.inverse() * g * Isometry3::translation(-r_f, 0.0, 0.0);
-        let r_model = g_of.rotation * self.r_c[i].inverse();
-        let in_f = r_model.inverse() * (p_o.coords - g_of.translation.vector);
-        let (u_f, v_f) = Surface::Sphere { r: r_f }
-            .inverse(&(in_f.normalize() * r_f), (guess[0], guess[1]))
-            .map_err(|e| perr("contact coordinates", e))?;
-        let v_o = unwrap(v_o, guess[3]);
-        let v_f = unwrap(v_f, guess[1]);
-        let psi = self.fit_psi(&[u_f, v_f, u_o, v_o, kin[4]], &r_model, kin[4])?;
-        Ok([u_f, v_f, u_o, v_o, psi])
+        let centre_f = g * Point3::new(-r_f, 0.0, 0.0);
+        let contact = g * Point3::from(p_f);
+        let Some(n) = Unit::try_new(contact - centre_f, 1e-12) else {
+            return Ok(Err("degenerate contact direction".into()));
+        };
+        let est = centre_f.coords + n.into_inner() * self.centre_distance[i];
+        let now = self.object_for(i).translation.vector;
+        let mut d = (est - now) * set.weight.clamp(0.0, 1.0);
+        let len = d.norm();
+        if len > set.max_correction {
+            d *= set.max_correction / len;
+        }
+        if let Some(o) = self.centre_offsets.get_mut(i) {
+            *o += d;
+        }
+        Ok(Ok([cu, cv]))
+    }
+
+    /// Closed-loop contact coordinates of finger `i`: its reading folded into the centre
+    /// estimate, then the coordinates of its believed pose on the object so placed (consistent
+    /// with where the arm is, so a plan starts where the finger is).
+    fn alpha_measured(&mut self, i: usize, guess: &[f64; 5]) -> Result<[f64; 5]> {
+        let used = self.sense_centre(i)?;
+        let o = self.centre_offsets[i];
+        self.log.events.push(match used {
+            Ok([cu, cv]) => format!(
+                "{}: finger {} centroid ({cu:.3}, {cv:.3}) in, centre correction ({:.3}, {:.3}, {:.3}) in",
+                self.phase,
+                i + 1,
+                o.x,
+                o.y,
+                o.z
+            ),
+            Err(why) => format!(
+                "{}: finger {} reading not used ({why}); centre correction stays ({:.3}, {:.3}, {:.3}) in",
+                self.phase,
+                i + 1,
+                o.x,
+                o.y,
+                o.z
+            ),
+        });
+        let g = self.arms.arm(i)?.believed_fingertip();
+        self.alpha_from_pose(i, &g, guess)
     }
 
     /// Fixed-point manipulation (§6.1, §3.9.2): joint rates from Eq 3.20 (`contact`'s
@@ -812,17 +933,61 @@ impl Sim {
     /// Roll finger `i` back to the contact coordinates of its grasp pose on the (still) object by
     /// a SUPCI plan on the sphere-on-sphere rolling fields (Eq 5.3, Eq 3.28 with V = 0). Returns
     /// (commands before, after, steering error, stop text).
+    ///
+    /// Closed loop: the plan starts from the sensed estimate (see [`ClosedLoopSettings`]); after it
+    /// ran, the finger is sensed again and, while the new estimate is further than
+    /// `replan_tolerance` from the goal, re-planned from there (at most `replans` times; the
+    /// dissertation re-calculated the trajectory after each bracket motion, §6.2.2, Fig 6.15).
     pub fn reconfigure_finger(
         &mut self,
         i: usize,
         lp: Loop,
     ) -> Result<(usize, usize, f64, String)> {
+        let phase = format!("reconfigure finger {}", i + 1);
+        self.phase = phase.clone();
         let guess = self.alpha[i];
-        let from = match lp {
+        let mut from = match lp {
             Loop::Open => guess,
             Loop::Closed => self.alpha_measured(i, &guess)?,
         };
-        let goal = self.alpha_from_pose(i, &self.grasp_tips[i].clone(), &from)?;
+        let mut goal = self.alpha_from_pose(i, &self.grasp_tips[i].clone(), &from)?;
+        let (mut b, mut af, mut err, mut stop) = self.roll(i, &from, &goal)?;
+        if lp == Loop::Closed {
+            for k in 0..self.options.closed.replans {
+                if self.world.dropped() {
+                    break;
+                }
+                from = self.alpha_measured(i, &goal)?;
+                goal = self.alpha_from_pose(i, &self.grasp_tips[i].clone(), &from)?;
+                let off = (0..4)
+                    .map(|j| (from[j] - goal[j]).abs())
+                    .fold(0.0, f64::max);
+                if off <= self.options.closed.replan_tolerance {
+                    break;
+                }
+                self.log.events.push(format!(
+                    "{phase}: re-plan {} (estimate {off:.3} rad from the goal)",
+                    k + 1
+                ));
+                let (b2, a2, e2, s2) = self.roll(i, &from, &goal)?;
+                b += b2;
+                af += a2;
+                err = e2;
+                stop = s2;
+            }
+        }
+        Ok((b, af, err, stop))
+    }
+
+    /// Plan and run one roll of finger `i` from contact state `from` to `goal` (SUPCI on the
+    /// sphere-on-sphere fields, dense RK4 re-integration, IK, execute).
+    fn roll(
+        &mut self,
+        i: usize,
+        from: &[f64; 5],
+        goal: &[f64; 5],
+    ) -> Result<(usize, usize, f64, String)> {
+        let (from, goal) = (*from, *goal);
         let sys = contact::rolling::sphere_sphere_system(
             self.bench.fingers[i].radius,
             self.bench.object.size,

@@ -59,6 +59,16 @@ pub struct StepRecord {
     pub dynamic_time: f64,
 }
 
+/// One joint command as sent to the arms (§6.4.3): the world step that reached it and the joint
+/// angles of every arm (rad).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CommandRecord {
+    /// World step (as in [`StepRecord::step`]) at which the arms reached the command.
+    pub step: usize,
+    /// Joint angles per arm.
+    pub joints: Vec<[f64; 6]>,
+}
+
 /// A whole run: the bench it ran on and its steps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct RunLog {
@@ -71,6 +81,29 @@ pub struct RunLog {
     /// What each procedure did (in order).
     #[serde(default)]
     pub procedures: Vec<ProcedureRecord>,
+    /// Decimation of the step records (0 or 1: every world step). With `every = N` a world step
+    /// is recorded when it is the first or last step of a phase, when it changes the drop flag,
+    /// or when N steps have passed since the last recorded one; the run's last step is always
+    /// there. Every joint command is kept in [`RunLog::commands`] whatever `every` is; events and
+    /// procedure records are never decimated.
+    #[serde(default)]
+    pub every: usize,
+    /// World steps taken (recorded or not); `steps[k].step` counts them.
+    #[serde(default)]
+    pub world_steps: usize,
+    /// Every joint command sent (after the §6.4.3 reduction), with the world step that
+    /// completed it. Empty unless the log is decimated (then `steps` holds them all).
+    #[serde(default)]
+    pub commands: Vec<CommandRecord>,
+    /// The last record stands for the latest step only (it goes when the next one comes).
+    #[serde(skip)]
+    provisional: bool,
+    /// Steps since the last kept record.
+    #[serde(skip)]
+    since: usize,
+    /// Keep the next step (it completes a command).
+    #[serde(skip)]
+    keep_next: bool,
 }
 
 /// The outcome of one procedure (acquire, fixed-point motion, reconfigurable manipulation).
@@ -122,10 +155,22 @@ impl RunLog {
     pub fn new(bench: &Bench) -> Self {
         Self {
             bench: Some(bench.clone()),
-            steps: Vec::new(),
-            events: Vec::new(),
-            procedures: Vec::new(),
+            ..Self::default()
         }
+    }
+
+    /// An empty log for a bench that records at most one step per `every` between the steps it
+    /// always keeps (see [`RunLog::every`]).
+    pub fn decimated(bench: &Bench, every: usize) -> Self {
+        Self {
+            every,
+            ..Self::new(bench)
+        }
+    }
+
+    /// The next recorded step completes a joint command (kept in [`RunLog::commands`]).
+    pub fn mark_command(&mut self) {
+        self.keep_next = true;
     }
 
     /// Append the world's state after a step.
@@ -151,9 +196,42 @@ impl RunLog {
                 chart: c.chart,
                 object_chart: c.object_chart,
             })
-            .collect();
+            .collect::<Vec<ContactRecord>>();
+        let step = self.world_steps;
+        self.world_steps += 1;
+        let changed = match self.steps.last() {
+            None => true,
+            Some(p) => {
+                p.phase != phase
+                    || p.dropped != report.dropped
+
+            }
+        };
+        if self.every > 1 {
+            if changed {
+                // The provisional record is the last step before the change: it stays.
+                self.provisional = false;
+            } else if self.provisional {
+                self.steps.pop();
+            }
+            if self.keep_next {
+                self.commands.push(CommandRecord {
+                    step,
+                    joints: joints.to_vec(),
+                });
+            }
+            let keep = changed || self.since + 1 >= self.every;
+            if keep {
+                self.provisional = false;
+                self.since = 0;
+            } else {
+                self.provisional = true;
+                self.since += 1;
+            }
+        }
+        self.keep_next = false;
         self.steps.push(StepRecord {
-            step: self.steps.len(),
+            step,
             time: world.time(),
             phase: phase.into(),
             commanded: world.fingertips().iter().map(isometry_to_rows).collect(),

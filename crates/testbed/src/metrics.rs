@@ -61,7 +61,7 @@ fn rot(m: &[[f64; 4]; 4]) -> UnitQuaternion<f64> {
 /// Compute the metrics of a log (wall time left 0 for the caller to set).
 pub fn metrics(log: &RunLog) -> Metrics {
     let mut m = Metrics {
-        steps: log.steps.len(),
+        steps: log.world_steps.max(log.steps.len()),
         simulated_time: log.steps.last().map(|s| s.time).unwrap_or(0.0),
         ..Metrics::default()
     };

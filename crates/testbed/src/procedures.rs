@@ -65,6 +65,9 @@ pub struct ProcedureOptions {
     pub flow_step: f64,
     /// Link capsules of the collision test.
     pub capsules: CapsuleRadii,
+    /// Run-log decimation: at most one world step per this many between the steps the log
+    /// always keeps (commands, phase and status changes; [`RunLog::every`]). 1: every step.
+    pub log_every: usize,
     /// How the closed loop turns sensor readings into contact coordinates.
     pub closed: ClosedLoopSettings,
 }
@@ -157,6 +160,7 @@ impl Default for ProcedureOptions {
             flow_step: 0.005,
             capsules: CapsuleRadii::default(),
             closed: ClosedLoopSettings::default(),
+            log_every: 100,
         }
     }
 }
@@ -262,7 +266,7 @@ impl Sim {
             arms,
             world,
             sensors,
-            log: RunLog::new(bench),
+            log: RunLog::decimated(bench, options.log_every),
             options,
             object_believed,
             readings: vec![[0.0; 6]; n],
@@ -363,6 +367,9 @@ impl Sim {
             let m = ((dmax / self.options.substep_joint).ceil() as usize).max(1);
             for s in 1..=m {
                 let t = s as f64 / m as f64;
+                if s == m {
+                    self.log.mark_command();
+                }
                 for i in 0..self.arms.len() {
                     if paths[i].is_some() {
                         let q: [f64; 6] =

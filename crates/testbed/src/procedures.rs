@@ -44,6 +44,10 @@ pub struct ProcedureOptions {
     pub reduce_counts: i64,
     /// Largest joint change per executed sub-step, rad.
     pub substep_joint: f64,
+    /// The same during reconfiguration rolls (the bulk of a reconfigurable run's world steps:
+    /// 0.012 rad takes 2.7 times fewer steps than 0.004 and moved a 15° closed-loop step's
+    /// result by 0.3°, decision 0662).
+    pub roll_substep_joint: f64,
     /// The lift (appendix C.8: 5 in) and its floor (6 in).
     pub lift: f64,
     /// Lowest fingertip height after the lift (appendix C.8).
@@ -149,6 +153,7 @@ impl Default for ProcedureOptions {
             rotation_step: 0.25f64.to_radians(),
             reduce_counts: 500,
             substep_joint: 0.004,
+            roll_substep_joint: 0.012,
             lift: 5.0,
             lift_floor: 6.0,
             sigma_min: 0.05,
@@ -1064,7 +1069,11 @@ impl Sim {
         }
         let mut paths: Paths = vec![None; self.arms.len()];
         paths[i] = Some(path);
-        let (b, af) = self.execute(&format!("reconfigure finger {}", i + 1), &paths)?;
+        let fine = self.options.substep_joint;
+        self.options.substep_joint = self.options.roll_substep_joint;
+        let run = self.execute(&format!("reconfigure finger {}", i + 1), &paths);
+        self.options.substep_joint = fine;
+        let (b, af) = run?;
         self.alpha[i] = a;
         if let Some(g) = self.goals.get_mut(i) {
             *g = Some(goal);

@@ -147,9 +147,27 @@ impl SensorModel {
             }
             return out;
         }
+        // Only the sensors whose disc can meet the patch (the others take no load; the order of
+        // the test, and so which sensor a boundary point counts for, is the same).
+        let reach = (a + self.spec.sensor_radius).powi(2);
+        let mut near = [0usize; SENSORS_PER_FINGER];
+        let mut m = 0;
+        for (k, o) in self.offsets.iter().enumerate() {
+            if (u - o[0]).powi(2) + (v - o[1]).powi(2) <= reach {
+                near[m] = k;
+                m += 1;
+            }
+        }
+        if m == 0 {
+            return out;
+        }
+        let near = &near[..m];
         for q in &self.quad {
             let (x, y) = (u + a * q[0], v + a * q[1]);
-            if let Some(k) = self.sensor_at(x, y, rs2) {
+            if let Some(&k) = near.iter().find(|&&k| {
+                let o = self.offsets[k];
+                (x - o[0]).powi(2) + (y - o[1]).powi(2) <= rs2
+            }) {
                 out[k] += n * q[2];
             }
         }

@@ -83,7 +83,8 @@ pub struct RunLog {
     pub procedures: Vec<ProcedureRecord>,
     /// Decimation of the step records (0 or 1: every world step). With `every = N` a world step
     /// is recorded when it is the first or last step of a phase, when it changes the drop flag,
-    /// or when N steps have passed since the last recorded one; the run's last step is always
+    /// when the object has moved by more than [`OBJECT_MOVE`] in or [`OBJECT_TURN`] rad since
+    /// the last recorded step, or when N steps have passed since the last recorded one; the run's last step is always
     /// there. Every joint command is kept in [`RunLog::commands`] whatever `every` is; events and
     /// procedure records are never decimated.
     #[serde(default)]
@@ -104,6 +105,23 @@ pub struct RunLog {
     /// Keep the next step (it completes a command).
     #[serde(skip)]
     keep_next: bool,
+}
+
+/// A decimated log records a step once the object's centre has moved this far (in) since the
+/// last recorded step.
+pub const OBJECT_MOVE: f64 = 0.05;
+/// … or once the object has turned this far (rad, 0.5°).
+pub const OBJECT_TURN: f64 = 0.5 * std::f64::consts::PI / 180.0;
+
+/// Whether two object poses (4×4 rows) differ by more than [`OBJECT_MOVE`] or [`OBJECT_TURN`].
+fn object_moved(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> bool {
+    let d2: f64 = (0..3).map(|k| (a[k][3] - b[k][3]).powi(2)).sum();
+    // trace(R_a^T R_b) = 1 + 2 cos θ.
+    let tr: f64 = (0..3)
+        .map(|r| (0..3).map(|c| a[r][c] * b[r][c]).sum::<f64>())
+        .sum();
+    let cos = ((tr - 1.0) / 2.0).clamp(-1.0, 1.0);
+    d2 > OBJECT_MOVE * OBJECT_MOVE || cos < OBJECT_TURN.cos()
 }
 
 /// The outcome of one procedure (acquire, fixed-point motion, reconfigurable manipulation).
@@ -201,11 +219,7 @@ impl RunLog {
         self.world_steps += 1;
         let changed = match self.steps.last() {
             None => true,
-            Some(p) => {
-                p.phase != phase
-                    || p.dropped != report.dropped
-
-            }
+            Some(p) => p.phase != phase || p.dropped != report.dropped,
         };
         if self.every > 1 {
             if changed {
@@ -220,7 +234,13 @@ impl RunLog {
                     joints: joints.to_vec(),
                 });
             }
-            let keep = changed || self.since + 1 >= self.every;
+            let object = isometry_to_rows(&world.object_pose());
+            // After the pop, the last record is the last kept one.
+            let moved = self
+                .steps
+                .last()
+                .is_some_and(|p| object_moved(&p.object, &object));
+            let keep = changed || moved || self.since + 1 >= self.every;
             if keep {
                 self.provisional = false;
                 self.since = 0;

@@ -121,3 +121,76 @@ fn one_finger_rolls_back_to_its_grasp_pose_by_a_bracket_plan() {
     assert!(dv < -8.0 && dv > -17.0, "contact moved {dv}° on the ball");
     assert!(sim.world.contacts()[i].active);
 }
+
+/// The bench of Table 6.5: 1° zero offsets on joints 1–3 of every arm (signs as in
+/// examples/table-6.5-closed-loop-z.toml).
+fn offset_bench() -> Bench {
+    let mut b = Bench::ball();
+    let d = 1f64.to_radians();
+    let signs = [
+        [1.0, 1.0, -1.0],
+        [-1.0, 1.0, 1.0],
+        [1.0, -1.0, 1.0],
+        [-1.0, -1.0, -1.0],
+    ];
+    for (f, s) in b.fingers.iter_mut().zip(signs) {
+        f.joint_offsets = [s[0] * d, s[1] * d, s[2] * d, 0.0, 0.0, 0.0];
+    }
+    b
+}
+
+#[test]
+fn fuzzy_acquisition_settles_under_zero_offsets() {
+    // Without the step halving at reversals finger 1 oscillated 0–3.6 V until the 40-round cap.
+    let mut sim = Sim::new(&offset_bench(), ProcedureOptions::default()).unwrap();
+    let rec = sim.acquire().unwrap();
+    let note = rec
+        .notes
+        .iter()
+        .find(|n| n.starts_with("fuzzy iterations"))
+        .unwrap();
+    let rounds: Vec<usize> = note
+        .trim_start_matches("fuzzy iterations per finger: [")
+        .trim_end_matches(']')
+        .split(", ")
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(rounds.len(), 4);
+    let cap = ProcedureOptions::default().adjust.max_iterations;
+    assert!(rounds.iter().all(|&r| r < cap / 2), "{rounds:?}");
+    assert!(!sim.world.dropped());
+}
+
+#[test]
+fn closed_loop_step_under_zero_offsets_uses_the_sensors_and_keeps_the_ball() {
+    let mut sim = Sim::new(&offset_bench(), ProcedureOptions::default()).unwrap();
+    sim.acquire().unwrap();
+    let rec = sim
+        .reconfigurable(
+            &Vector3::z(),
+            5f64.to_radians(),
+            5f64.to_radians(),
+            ContactModel::Pcwf,
+            testbed::Loop::Closed,
+        )
+        .unwrap();
+    assert_eq!(rec.stop, "reached the target", "{rec:?}");
+    assert!(!sim.world.dropped());
+    // Some readings were folded into the centre estimates, and the corrections are bounded by
+    // the per-reading limit times the readings taken (one per roll, one per re-plan check).
+    assert!(sim
+        .log
+        .events
+        .iter()
+        .any(|e| e.contains("centroid") && e.contains("centre correction")));
+    let o = ProcedureOptions::default().closed;
+    let most = o.max_correction * (1 + o.replans) as f64 + 1e-12;
+    assert!(sim.centre_offsets.iter().any(|d| d.norm() > 1e-6));
+    assert!(sim.centre_offsets.iter().all(|d| d.norm() <= most));
+    // Every finger came back near its grasp (true positions, station frame).
+    let last = rec.return_errors.last().unwrap();
+    for d in last {
+        let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        assert!(n < 0.5, "{last:?}");
+    }
+}

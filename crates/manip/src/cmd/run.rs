@@ -42,6 +42,7 @@ fn suite() -> Vec<Step> {
             "bench manipulation (Tables 6.1, 6.4)",
             testbed::manipulation,
         ),
+        ("closed-loop manipulation (Table 6.5)", testbed::closed_loop),
     ]
 }
 

@@ -1,12 +1,23 @@
 //! The simulated test bed: fixed-point manipulation of the ball (Table 6.1, §6.1), open-loop
-//! reconfigurable manipulation (Table 6.4, §6.2), and the replay of one run (issue 8).
+//! reconfigurable manipulation (Table 6.4, §6.2), closed-loop reconfigurable manipulation under
+//! joint zero offsets (Table 6.5, §6.2.2, Figs 6.14–6.15), and the replay of one run (issue 8).
+
+use std::sync::Mutex;
 
 use crate::cmd::run::SuiteOptions;
 use crate::error::CliError;
+use crate::figure::{self, Plot, Series};
 use crate::replay::{Fingertip, Frame, Object, ObjectKind, Replay};
-use crate::report::{Section, Table};
+use crate::report::{Figure, Section, Table};
 use serde_json::json;
 use testbed::log::RunLog;
+
+/// The replay of the closed-loop section's reconfiguration run, kept for [`replay`] so that the
+/// run is not repeated.
+static RECONFIGURATION_REPLAY: Mutex<Option<Replay>> = Mutex::new(None);
+
+/// Most frames of an embedded replay.
+const MAX_FRAMES: usize = 1200;
 
 /// One experiment of the suite: its file, a label, and the dissertation's result beside it.
 struct Row {
@@ -151,10 +162,27 @@ fn arm_points(
     pts.iter().map(|p| [p.x, p.y, p.z]).collect()
 }
 
-/// The replay of the fixed-point z rotation to 90°, at most 240 frames.
+/// The replay embedded in the report: the closed-loop reconfiguration run of
+/// [`closed_loop`] when that section ran, else the fixed-point z rotation to 90°.
 pub fn replay(_opts: &SuiteOptions) -> Result<Replay, CliError> {
+    if let Ok(mut kept) = RECONFIGURATION_REPLAY.lock() {
+        if let Some(r) = kept.take() {
+            return Ok(r);
+        }
+    }
     let z = include_str!("../../../../examples/table-6.1-z-rotation.toml");
     let (log, _) = run(z)?;
+    replay_of(
+        &log,
+        "Acquire, lift and turn the ball 90° about z (fixed point, PCwF)",
+        240,
+    )
+}
+
+/// A replay of a (decimated) run log with at most about `max_frames` frames: every record
+/// outside the reconfiguration rolls (the log keeps those whenever the object moves) and an
+/// evenly thinned share of the roll records.
+fn replay_of(log: &RunLog, title: &str, max_frames: usize) -> Result<Replay, CliError> {
     let bench = log
         .bench
         .clone()
@@ -162,9 +190,20 @@ pub fn replay(_opts: &SuiteOptions) -> Result<Replay, CliError> {
     let puma = screw::puma::Puma560::new(screw::puma::PumaTool::Finger);
     let stations: Vec<nalgebra::Isometry3<f64>> =
         bench.fingers.iter().map(|f| f.station_pose()).collect();
-    let every = log.steps.len().div_ceil(240).max(1);
+    let rolling = |s: &testbed::log::StepRecord| s.phase.starts_with("reconfigure");
+    let fixed = log.steps.iter().filter(|s| !rolling(s)).count();
+    let rolls = log.steps.len() - fixed;
+    let room = max_frames.saturating_sub(fixed).max(max_frames / 4).max(1);
+    let every = rolls.div_ceil(room).max(1);
+    let mut k = 0usize;
     let mut frames = Vec::new();
-    for s in log.steps.iter().step_by(every) {
+    for s in &log.steps {
+        if rolling(s) {
+            k += 1;
+            if k % every != 0 {
+                continue;
+            }
+        }
         let mut arms = Vec::new();
         let mut tips = Vec::new();
         for (i, f) in bench.fingers.iter().enumerate() {
@@ -209,8 +248,299 @@ pub fn replay(_opts: &SuiteOptions) -> Result<Replay, CliError> {
         });
     }
     Ok(Replay {
-        title: "Acquire, lift and turn the ball 90° about z (fixed point, PCwF)".into(),
+        title: title.into(),
         units: "in".into(),
         frames,
+    })
+}
+
+/// One row of Table 6.5: the experiment, our label, the dissertation's row.
+struct ClosedRow {
+    label: &'static str,
+    text: String,
+    dissertation: &'static str,
+    /// What differs and why (one sentence).
+    why: &'static str,
+}
+
+/// In quick mode the rows run one 5° step instead of 90° in 15° steps.
+fn shorten(text: &str, quick: bool) -> String {
+    if quick {
+        text.replace("target = 90.0", "target = 5.0")
+            .replace("step = 15.0", "step = 5.0")
+    } else {
+        text.to_string()
+    }
+}
+
+fn closed_rows(quick: bool) -> Vec<ClosedRow> {
+    let open = include_str!("../../../../examples/table-6.4-open-loop-z-offsets.toml");
+    let closed = include_str!("../../../../examples/table-6.5-closed-loop-z.toml");
+    let axis = include_str!("../../../../examples/table-6.5-closed-loop-axis.toml");
+    vec![
+        ClosedRow {
+            label: "open loop, z, 1° zero offsets",
+            text: shorten(open, quick),
+            dissertation: "Table 6.4: at most 60° about z, once, not repeatable (zero-configuration errors)",
+            why: "our open loop goes further because the simulated ball cannot roll off a finger \
+                  the way robot 2's did in Fig 6.11; its contacts drift off the plan (contact \
+                  error column), which is what the closed loop corrects",
+        },
+        ClosedRow {
+            label: "closed loop, z, 1° zero offsets",
+            text: shorten(closed, quick),
+            dissertation: "50° in 10° steps, 3 bracket iterations; dropped while checking slip after the bracket at 50°",
+            why: "the dissertation's drop came from the fuzzy slip check at large angles (§6.4.2); \
+                  our loop halves its step at each reversal and the fingers return to the grasp \
+                  each step, so the slip check sees near-zero-rotation conditions every time",
+        },
+        ClosedRow {
+            label: "closed loop, (−1, 1, 1), no offsets",
+            text: shorten(axis, quick),
+            dissertation: "60° in 15° steps, then a singularity during the bracket trajectory calculations",
+            why: "the singularity on the physical bench was one robot's; with SPEC.md's geometry \
+                  and grasp the elbows stay clear of it (the safety check reports any limit)",
+        },
+    ]
+}
+
+/// Which part of a closed-loop step a log phase belongs to (Fig 6.14b's legend).
+fn phase_kind(phase: &str) -> usize {
+    if phase.starts_with("reconfigure") {
+        2
+    } else if phase.starts_with("check slip") {
+        1
+    } else {
+        0
+    }
+}
+
+/// Fingertip positions (palm frame) of finger `i` over the run, at most `max` points.
+fn tip_path(log: &RunLog, i: usize, max: usize) -> Vec<(f64, f64, usize)> {
+    let start = log
+        .steps
+        .iter()
+        .rposition(|s| s.phase == "lift")
+        .unwrap_or(0);
+    let steps = &log.steps[start..];
+    let every = steps.len().div_ceil(max.max(1)).max(1);
+    steps
+        .iter()
+        .enumerate()
+        .filter(|(k, s)| k % every == 0 || phase_kind(&s.phase) == 1)
+        .filter_map(|(_, s)| {
+            s.commanded
+                .get(i)
+                .map(|c| (c[0][3], c[1][3], phase_kind(&s.phase)))
+        })
+        .collect()
+}
+
+/// Table 6.5 beside the dissertation's, Figs 6.14–6.15 after the closed-loop z run.
+pub fn closed_loop(opts: &SuiteOptions) -> Result<Section, CliError> {
+    let mut table = Vec::new();
+    let mut results = Vec::new();
+    let mut closed_log = None;
+    let mut returns: Vec<(String, Vec<Vec<[f64; 3]>>)> = Vec::new();
+    for (k, row) in closed_rows(opts.quick).into_iter().enumerate() {
+        let (log, out) = run(&row.text)?;
+        let m = &out.metrics;
+        let stop = out
+            .error
+            .clone()
+            .unwrap_or_else(|| m.stops.last().cloned().unwrap_or_default());
+        let ce = m
+            .contact_error
+            .as_ref()
+            .map(|v| {
+                v.iter()
+                    .map(|e| e.map_or("off".into(), |x| format!("{x:.2}")))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_else(|| "—".into());
+        let per_step = if m.step_wall_times.is_empty() {
+            0.0
+        } else {
+            m.step_wall_times.iter().sum::<f64>() / m.step_wall_times.len() as f64
+        };
+        table.push(vec![
+            row.label.to_string(),
+            format!("{:.1}°", m.achieved_rotation_deg),
+            m.axis_error_deg.map_or("—".into(), |a| format!("{a:.2}°")),
+            if m.dropped {
+                "dropped".into()
+            } else {
+                "held".into()
+            },
+            stop,
+            ce,
+            format!("{:.1} s", per_step),
+            row.dissertation.to_string(),
+            row.why.to_string(),
+        ]);
+        results.push(json!({
+            "experiment": out.name,
+            "label": row.label,
+            "metrics": m,
+            "error": out.error,
+            "logged_steps": log.steps.len(),
+            "commands": log.commands.len(),
+        }));
+        if let Some(p) = log
+            .procedures
+            .iter()
+            .rev()
+            .find(|p| p.name.starts_with("reconfigurable"))
+        {
+            returns.push((row.label.to_string(), p.return_errors.clone()));
+        }
+        if k == 1 {
+            closed_log = Some(log);
+        }
+    }
+    let log = closed_log.ok_or_else(|| CliError::internal("the closed-loop run is missing"))?;
+    let mut figures = Vec::new();
+    // Fig 6.14 (a): every fingertip's path, top view.
+    let mut series = Vec::new();
+    for i in 0..4 {
+        let p: Vec<(f64, f64)> = tip_path(&log, i, 1500).iter().map(|p| (p.0, p.1)).collect();
+        if !p.is_empty() {
+            series.push(Series::line(format!("finger {}", i + 1), p, i));
+        }
+    }
+    figures.push(Figure {
+        file: "fig-6-14a-finger-paths.svg".into(),
+        svg: figure::render(&Plot {
+            title: "After Fig 6.14 (a): fingertip paths, closed-loop z rotation, 1° offsets".into(),
+            x_label: "x, palm frame (in)".into(),
+            y_label: "y, palm frame (in)".into(),
+            series,
+            equal_aspect: true,
+        })?,
+        caption: "After Fig 6.14 (a): the path followed by each fingertip (commanded, palm frame, \
+                  top view) from the end of the lift to the end of the closed-loop rotation \
+                  about z under 1° joint zero offsets."
+            .into(),
+    });
+    // Fig 6.14 (b): finger 3's path by what it was doing.
+    let p3 = tip_path(&log, 2, 3000);
+    let names = [
+        "fixed-point rotation",
+        "slip correction",
+        "Lie bracketing (rolling)",
+    ];
+    let mut series = Vec::new();
+    for (kind, name) in names.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = p3
+            .iter()
+            .filter(|p| p.2 == kind)
+            .map(|p| (p.0, p.1))
+            .collect();
+        if !pts.is_empty() {
+            series.push(Series::points(*name, pts, kind + 4));
+        }
+    }
+    figures.push(Figure {
+        file: "fig-6-14b-finger-3.svg".into(),
+        svg: figure::render(&Plot {
+            title: "After Fig 6.14 (b): finger 3's path".into(),
+            x_label: "x, palm frame (in)".into(),
+            y_label: "y, palm frame (in)".into(),
+            series,
+            equal_aspect: true,
+        })?,
+        caption: "After Fig 6.14 (b): finger 3's path of (a) enlarged, marked by what it was \
+                  doing: fixed-point rotation, slip correction (fuzzy loop), Lie bracketing."
+            .into(),
+    });
+    // After Fig 6.15: where each finger ends relative to its grasp after each reconfiguration.
+    let mut series = Vec::new();
+    for (r, (label, errs)) in returns.iter().take(2).enumerate() {
+        for i in 0..4 {
+            let pts: Vec<(f64, f64)> = errs
+                .iter()
+                .filter_map(|e| e.get(i).map(|d| (d[0], d[2])))
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            let name = format!("{label}: finger {}", i + 1);
+            series.push(if r == 0 {
+                Series::points(name, pts, i)
+            } else {
+                Series::line(name, pts, i)
+            });
+        }
+    }
+    if !series.is_empty() {
+        figures.push(Figure {
+            file: "fig-6-15-return.svg".into(),
+            svg: figure::render(&Plot {
+                title: "After Fig 6.15: finger position after each reconfiguration".into(),
+                x_label: "x − x_grasp, station frame (in)".into(),
+                y_label: "z − z_grasp (in)".into(),
+                series,
+                equal_aspect: false,
+            })?,
+            caption: "After Fig 6.15: the true fingertip position relative to its grasp \
+                      position (station frame, x along the finger's approach, z up) at the \
+                      end of each reconfiguration; dots open loop, lines closed loop, both \
+                      under 1° offsets. The dissertation's finger returned within about 0.7 \
+                      in along x and 0.04 in along z after 10 reconfigurations following one \
+                      10° rotation."
+                .into(),
+        });
+    }
+    // The replay of this run for the page.
+    let title = if opts.quick {
+        "Closed-loop reconfiguration (one 5° step about z, 1° joint zero offsets)"
+    } else {
+        "Closed-loop reconfigurable rotation of the ball 90° about z in 15° steps, 1° joint zero offsets"
+    };
+    let r = replay_of(&log, title, MAX_FRAMES)?;
+    if let Ok(mut kept) = RECONFIGURATION_REPLAY.lock() {
+        *kept = Some(r);
+    }
+    Ok(Section {
+        id: "closed-loop".into(),
+        title: "Closed-loop reconfigurable manipulation under joint zero offsets (Table 6.5)"
+            .into(),
+        text: vec![
+            "Joints 1–3 of every arm carry a 1° zero offset (the controller \
+             believes its encoders; the arm is elsewhere), the setting in which the \
+             dissertation's open loop was not repeatable. The open loop plans each roll-back \
+             from the nominal contact coordinates; the closed loop reads the six sensors of \
+             each fingertip, folds the force centroid into a per-finger estimate of the \
+             ball's centre (readings near the grid's edge rejected, half of the residual \
+             taken, at most 0.1 in per reading; docs/decisions/0661), plans from the finger's \
+             pose on that ball, re-plans once after the roll, and checks slip with the fuzzy \
+             loop after each step (its step halves at each reversal, decision 0660)."
+                .into(),
+            "Contact error: the arc length on the ball between the true contact and the one \
+             the roll-back aimed at, per finger, after the last reconfiguration. The run log \
+             keeps every joint command and event and samples the world and sensor states \
+             (first and last step of each phase, every 0.05 in or 0.5° of object motion, at \
+             most 100 steps apart); the replay below is that log."
+                .into(),
+        ],
+        figures,
+        table: Some(Table {
+            header: [
+                "experiment",
+                "ball rotation",
+                "axis error",
+                "ball",
+                "stop reason",
+                "contact error per finger (in)",
+                "wall time per step",
+                "dissertation",
+                "why they differ",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows: table,
+        }),
+        results: json!({ "experiments": results }),
     })
 }

@@ -133,6 +133,10 @@ pub struct AdjustSettings {
     /// ~3.5 V within a few hundredths of an inch, and the plain loop oscillated 0–3.6 V until
     /// its cap).
     pub reversal_gain: f64,
+    /// Largest |Δx| per round in the slip check after a reconfiguration, in (the acquisition is
+    /// not limited). All fingers move together; at 45° about (−1, 1, 1) the plain loop backed
+    /// fingers 1 and 4 off by 0.18 and 0.19 in in one round and the ball fell (decision 0660).
+    pub slip_max_step: f64,
 }
 
 impl Default for AdjustSettings {
@@ -141,6 +145,7 @@ impl Default for AdjustSettings {
             tolerance: 0.05,
             max_iterations: 40,
             reversal_gain: 0.5,
+            slip_max_step: 0.05,
         }
     }
 }
@@ -494,7 +499,11 @@ impl Sim {
                 if raw != 0.0 {
                     last_sign[i] = raw.signum();
                 }
-                let dx = raw * gain[i];
+                let mut dx = raw * gain[i];
+                if phase == "check slip" {
+                    let m = self.options.adjust.slip_max_step.abs();
+                    dx = dx.clamp(-m, m);
+                }
                 let to = g * Isometry3::translation(dx, 0.0, 0.0);
                 paths[i] = Some(self.line_path(i, &to)?);
                 rounds[i] += 1;

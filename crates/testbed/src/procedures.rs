@@ -98,6 +98,9 @@ pub struct ClosedLoopSettings {
     pub edge: f64,
     /// Smallest total reading (V) that counts.
     pub min_volts: f64,
+    /// Largest |predicted contact| (believed geometry) as a share of the centroid's range for a
+    /// reading to count (the centroid is biased towards the middle away from it).
+    pub middle: f64,
     /// Re-plans of a finger's roll-back after its first plan ran (each from a new reading).
     pub replans: usize,
     /// Re-plan when the new estimate is further than this from the goal (rad, largest of the
@@ -112,6 +115,7 @@ impl Default for ClosedLoopSettings {
             max_correction: 0.1,
             edge: 0.8,
             min_volts: 0.2,
+            middle: 0.5,
             replans: 1,
             replan_tolerance: 0.02,
         }
@@ -690,6 +694,21 @@ impl Sim {
         }
         let g = self.arms.arm(i)?.believed_fingertip();
         let r_f = self.bench.fingers[i].radius;
+        // Where the believed geometry puts the contact on the fingertip: the centroid is
+        // compressed towards the grid's middle, so a contact predicted away from the middle
+        // (e.g. before a roll-back, when the rotation has carried it ~0.3 in along v) would bias
+        // every correction the same way; only near-middle contacts count.
+        let towards = g.rotation.inverse()
+            * (self.object_for(i).translation.vector - (g * Point3::new(-r_f, 0.0, 0.0)).coords);
+        let e = towards.normalize();
+        let (pu, pv) = (r_f * e.z.clamp(-1.0, 1.0).asin(), r_f * e.y.atan2(e.x));
+        if pu.abs() > set.middle * s || pv.abs() > set.middle * 2.0 * s {
+            return Ok(Err(format!(
+                "predicted contact ({pu:.3}, {pv:.3}) in away from the grid's middle (|u| ≤ {:.3}, |v| ≤ {:.3} counted)",
+                set.middle * s,
+                set.middle * 2.0 * s
+            )));
+        }
         let (ua, va) = (cu / r_f, cv / r_f);
         let p_f = Vector3::new(
             r_f * ua.cos() * va.cos() - r_f,

@@ -341,7 +341,7 @@ pub fn closed_loop(opts: &SuiteOptions) -> Result<Section, CliError> {
     let mut table = Vec::new();
     let mut results = Vec::new();
     let mut closed_log = None;
-    let mut returns: Vec<(String, Vec<Vec<[f64; 3]>>)> = Vec::new();
+    let mut drifts: Vec<(String, Vec<Vec<Option<f64>>>)> = Vec::new();
     for (k, row) in closed_rows(opts.quick).into_iter().enumerate() {
         let (log, out) = run(&row.text)?;
         let m = &out.metrics;
@@ -385,6 +385,7 @@ pub fn closed_loop(opts: &SuiteOptions) -> Result<Section, CliError> {
             "metrics": m,
             "error": out.error,
             "logged_steps": log.steps.len(),
+            "return_errors": log.procedures.iter().rev().find(|p| p.name.starts_with("reconfigurable")).map(|p| p.return_errors.clone()),
             "commands": log.commands.len(),
         }));
         if let Some(p) = log
@@ -393,7 +394,7 @@ pub fn closed_loop(opts: &SuiteOptions) -> Result<Section, CliError> {
             .rev()
             .find(|p| p.name.starts_with("reconfigurable"))
         {
-            returns.push((row.label.to_string(), p.return_errors.clone()));
+            drifts.push((row.label.to_string(), p.contact_errors.clone()));
         }
         if k == 1 {
             closed_log = Some(log);
@@ -454,13 +455,14 @@ pub fn closed_loop(opts: &SuiteOptions) -> Result<Section, CliError> {
                   doing: fixed-point rotation, slip correction (fuzzy loop), Lie bracketing."
             .into(),
     });
-    // After Fig 6.15: where each finger ends relative to its grasp after each reconfiguration.
+    // After Fig 6.15: where each finger ends on the ball after each reconfiguration.
     let mut series = Vec::new();
-    for (r, (label, errs)) in returns.iter().take(2).enumerate() {
+    for (r, (label, errs)) in drifts.iter().take(2).enumerate() {
         for i in 0..4 {
             let pts: Vec<(f64, f64)> = errs
                 .iter()
-                .filter_map(|e| e.get(i).map(|d| (d[0], d[2])))
+                .enumerate()
+                .filter_map(|(k, e)| e.get(i).copied().flatten().map(|d| ((k + 1) as f64, d)))
                 .collect();
             if pts.is_empty() {
                 continue;
@@ -477,18 +479,20 @@ pub fn closed_loop(opts: &SuiteOptions) -> Result<Section, CliError> {
         figures.push(Figure {
             file: "fig-6-15-return.svg".into(),
             svg: figure::render(&Plot {
-                title: "After Fig 6.15: finger position after each reconfiguration".into(),
-                x_label: "x − x_grasp, station frame (in)".into(),
-                y_label: "z − z_grasp (in)".into(),
+                title: "After Fig 6.15: finger position on the ball after each reconfiguration"
+                    .into(),
+                x_label: "reconfiguration (one per 15° step)".into(),
+                y_label: "true contact to planned contact on the ball (in)".into(),
                 series,
                 equal_aspect: false,
             })?,
-            caption: "After Fig 6.15: the true fingertip position relative to its grasp \
-                      position (station frame, x along the finger's approach, z up) at the \
-                      end of each reconfiguration; dots open loop, lines closed loop, both \
-                      under 1° offsets. The dissertation's finger returned within about 0.7 \
-                      in along x and 0.04 in along z after 10 reconfigurations following one \
-                      10° rotation."
+            caption: "After Fig 6.15: how far each finger's true contact on the ball lies from \
+                      the contact its roll-back aimed at (arc length on the ball) at the end \
+                      of each reconfiguration; dots open loop, lines closed loop, both under \
+                      1° offsets. The dissertation plotted one finger's position on the ball \
+                      after 10 reconfigurations following one 10° rotation: it returned within \
+                      about 0.7 in along x and 0.04 in along z. The closed loop's return error \
+                      (true fingertip against its grasp position) is in results.json."
                 .into(),
         });
     }

@@ -65,6 +65,32 @@ fn rows(quick: bool) -> Vec<Row> {
     v
 }
 
+/// A table header: the columns every manipulation table starts with, then `more`.
+fn header(more: &[&str]) -> Vec<String> {
+    [
+        "experiment",
+        "ball rotation",
+        "axis error",
+        "ball",
+        "stop reason",
+    ]
+    .iter()
+    .chain(more)
+    .map(|s| s.to_string())
+    .collect()
+}
+
+/// The first cells of a table row (the columns of [`header`]).
+fn outcome_cells(label: &str, m: &testbed::Metrics, stop: String) -> Vec<String> {
+    vec![
+        label.to_string(),
+        format!("{:.1}°", m.achieved_rotation_deg),
+        m.axis_error_deg.map_or("—".into(), |a| format!("{a:.2}°")),
+        if m.dropped { "dropped" } else { "held" }.into(),
+        stop,
+    ]
+}
+
 fn run(text: &str) -> Result<(RunLog, testbed::experiment::Outcome), CliError> {
     testbed::experiment::run_experiment(text).map_err(|e| CliError::internal(e.to_string()))
 }
@@ -81,20 +107,13 @@ pub fn manipulation(opts: &SuiteOptions) -> Result<Section, CliError> {
             .clone()
             .or_else(|| m.fixed_point_stop.clone())
             .unwrap_or_else(|| m.stops.last().cloned().unwrap_or_default());
-        table.push(vec![
-            row.label.to_string(),
-            format!("{:.1}°", m.achieved_rotation_deg),
-            m.axis_error_deg.map_or("—".into(), |a| format!("{a:.2}°")),
-            if m.dropped {
-                "dropped".into()
-            } else {
-                "held".into()
-            },
-            stop,
+        let mut cells = outcome_cells(row.label, m, stop);
+        cells.extend([
             format!("{} → {}", m.commands_before, m.commands_after),
             format!("{:.2} s", m.wall_time),
             row.dissertation.to_string(),
         ]);
+        table.push(cells);
         results.push(
             json!({ "experiment": out.name, "label": row.label, "metrics": m, "error": out.error }),
         );
@@ -122,18 +141,11 @@ pub fn manipulation(opts: &SuiteOptions) -> Result<Section, CliError> {
         ],
         figures: vec![],
         table: Some(Table {
-            header: [
-                "experiment",
-                "ball rotation",
-                "axis error",
-                "ball",
-                "stop reason",
+            header: header(&[
                 "commands (before → after reduction)",
                 "wall time",
                 "dissertation",
-            ]
-            .map(String::from)
-            .to_vec(),
+            ]),
             rows: table,
         }),
         results: json!({ "experiments": results }),
@@ -364,36 +376,29 @@ pub fn closed_loop(opts: &SuiteOptions) -> Result<Section, CliError> {
         } else {
             m.step_wall_times.iter().sum::<f64>() / m.step_wall_times.len() as f64
         };
-        table.push(vec![
-            row.label.to_string(),
-            format!("{:.1}°", m.achieved_rotation_deg),
-            m.axis_error_deg.map_or("—".into(), |a| format!("{a:.2}°")),
-            if m.dropped {
-                "dropped".into()
-            } else {
-                "held".into()
-            },
-            stop,
+        let mut cells = outcome_cells(row.label, m, stop);
+        cells.extend([
             ce,
             format!("{:.1} s", per_step),
             row.dissertation.to_string(),
             row.why.to_string(),
         ]);
+        table.push(cells);
+        let rec = log
+            .procedures
+            .iter()
+            .rev()
+            .find(|p| p.name.starts_with("reconfigurable"));
         results.push(json!({
             "experiment": out.name,
             "label": row.label,
             "metrics": m,
             "error": out.error,
             "logged_steps": log.steps.len(),
-            "return_errors": log.procedures.iter().rev().find(|p| p.name.starts_with("reconfigurable")).map(|p| p.return_errors.clone()),
+            "return_errors": rec.map(|p| p.return_errors.clone()),
             "commands": log.commands.len(),
         }));
-        if let Some(p) = log
-            .procedures
-            .iter()
-            .rev()
-            .find(|p| p.name.starts_with("reconfigurable"))
-        {
+        if let Some(p) = rec {
             drifts.push((row.label.to_string(), p.contact_errors.clone()));
         }
         if k == 1 {
@@ -530,19 +535,12 @@ pub fn closed_loop(opts: &SuiteOptions) -> Result<Section, CliError> {
         ],
         figures,
         table: Some(Table {
-            header: [
-                "experiment",
-                "ball rotation",
-                "axis error",
-                "ball",
-                "stop reason",
+            header: header(&[
                 "contact error per finger (in)",
                 "wall time per step",
                 "dissertation",
                 "why they differ",
-            ]
-            .map(String::from)
-            .to_vec(),
+            ]),
             rows: table,
         }),
         results: json!({ "experiments": results }),

@@ -59,6 +59,16 @@ pub struct StepRecord {
     pub dynamic_time: f64,
 }
 
+/// One joint command as sent to the arms (§6.4.3): the world step that reached it and the joint
+/// angles of every arm (rad).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CommandRecord {
+    /// World step (as in [`StepRecord::step`]) at which the arms reached the command.
+    pub step: usize,
+    /// Joint angles per arm.
+    pub joints: Vec<[f64; 6]>,
+}
+
 /// A whole run: the bench it ran on and its steps.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct RunLog {
@@ -71,6 +81,47 @@ pub struct RunLog {
     /// What each procedure did (in order).
     #[serde(default)]
     pub procedures: Vec<ProcedureRecord>,
+    /// Decimation of the step records (0 or 1: every world step). With `every = N` a world step
+    /// is recorded when it is the first or last step of a phase, when it changes the drop flag,
+    /// when the object has moved by more than [`OBJECT_MOVE`] in or [`OBJECT_TURN`] rad since
+    /// the last recorded step, or when N steps have passed since the last recorded one; the run's last step is always
+    /// there. Every joint command is kept in [`RunLog::commands`] whatever `every` is; events and
+    /// procedure records are never decimated.
+    #[serde(default)]
+    pub every: usize,
+    /// World steps taken (recorded or not); `steps[k].step` counts them.
+    #[serde(default)]
+    pub world_steps: usize,
+    /// Every joint command sent (after the §6.4.3 reduction), with the world step that
+    /// completed it. Empty unless the log is decimated (then `steps` holds them all).
+    #[serde(default)]
+    pub commands: Vec<CommandRecord>,
+    /// The last record stands for the latest step only (it goes when the next one comes).
+    #[serde(skip)]
+    provisional: bool,
+    /// Steps since the last kept record.
+    #[serde(skip)]
+    since: usize,
+    /// Keep the next step (it completes a command).
+    #[serde(skip)]
+    keep_next: bool,
+}
+
+/// A decimated log records a step once the object's centre has moved this far (in) since the
+/// last recorded step.
+pub const OBJECT_MOVE: f64 = 0.05;
+/// … or once the object has turned this far (rad, 0.5°).
+pub const OBJECT_TURN: f64 = 0.5 * std::f64::consts::PI / 180.0;
+
+/// Whether two object poses (4×4 rows) differ by more than [`OBJECT_MOVE`] or [`OBJECT_TURN`].
+fn object_moved(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> bool {
+    let d2: f64 = (0..3).map(|k| (a[k][3] - b[k][3]).powi(2)).sum();
+    // trace(R_a^T R_b) = 1 + 2 cos θ.
+    let tr: f64 = (0..3)
+        .map(|r| (0..3).map(|c| a[r][c] * b[r][c]).sum::<f64>())
+        .sum();
+    let cos = ((tr - 1.0) / 2.0).clamp(-1.0, 1.0);
+    d2 > OBJECT_MOVE * OBJECT_MOVE || cos < OBJECT_TURN.cos()
 }
 
 /// The outcome of one procedure (acquire, fixed-point motion, reconfigurable manipulation).
@@ -122,10 +173,22 @@ impl RunLog {
     pub fn new(bench: &Bench) -> Self {
         Self {
             bench: Some(bench.clone()),
-            steps: Vec::new(),
-            events: Vec::new(),
-            procedures: Vec::new(),
+            ..Self::default()
         }
+    }
+
+    /// An empty log for a bench that records at most one step per `every` between the steps it
+    /// always keeps (see [`RunLog::every`]).
+    pub fn decimated(bench: &Bench, every: usize) -> Self {
+        Self {
+            every,
+            ..Self::new(bench)
+        }
+    }
+
+    /// The next recorded step completes a joint command (kept in [`RunLog::commands`]).
+    pub fn mark_command(&mut self) {
+        self.keep_next = true;
     }
 
     /// Append the world's state after a step.
@@ -151,9 +214,44 @@ impl RunLog {
                 chart: c.chart,
                 object_chart: c.object_chart,
             })
-            .collect();
+            .collect::<Vec<ContactRecord>>();
+        let step = self.world_steps;
+        self.world_steps += 1;
+        let changed = match self.steps.last() {
+            None => true,
+            Some(p) => p.phase != phase || p.dropped != report.dropped,
+        };
+        if self.every > 1 {
+            if changed {
+                // The provisional record is the last step before the change: it stays.
+                self.provisional = false;
+            } else if self.provisional {
+                self.steps.pop();
+            }
+            if self.keep_next {
+                self.commands.push(CommandRecord {
+                    step,
+                    joints: joints.to_vec(),
+                });
+            }
+            let object = isometry_to_rows(&world.object_pose());
+            // After the pop, the last record is the last kept one.
+            let moved = self
+                .steps
+                .last()
+                .is_some_and(|p| object_moved(&p.object, &object));
+            let keep = changed || moved || self.since + 1 >= self.every;
+            if keep {
+                self.provisional = false;
+                self.since = 0;
+            } else {
+                self.provisional = true;
+                self.since += 1;
+            }
+        }
+        self.keep_next = false;
         self.steps.push(StepRecord {
-            step: self.steps.len(),
+            step,
             time: world.time(),
             phase: phase.into(),
             commanded: world.fingertips().iter().map(isometry_to_rows).collect(),

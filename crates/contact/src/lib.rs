@@ -7,6 +7,7 @@
 pub mod closure;
 pub mod compliance;
 pub mod coords;
+pub mod cube;
 pub mod error;
 pub mod grasp;
 pub mod hull;

@@ -65,6 +65,32 @@ pub enum ProcedureSpec {
     },
     /// The slip check alone (appendix C.10).
     CheckSlip,
+    /// Reconfigurable rotation of the cube (`crate::cube::reconfigurable_cube`): rotate a step
+    /// (PCwF), roll each finger to its home on the face the station line meets, switching faces
+    /// across an edge when needed, (closed) check slip.
+    CubeReconfigurable {
+        /// Rotation axis (palm frame).
+        axis: [f64; 3],
+        /// Target rotation, degrees.
+        target: f64,
+        /// Rotation per step, degrees.
+        #[serde(default = "default_step")]
+        step: f64,
+        /// Where each reconfiguration takes the finger (recentre, home).
+        #[serde(default = "default_cube_goal")]
+        goal: crate::cube::CubeGoal,
+        /// Recentre goal: opposing pairs of contacts this far above (fingers 1, 2) and below
+        /// (3, 4) their grasp points, in.
+        #[serde(default)]
+        stagger: f64,
+        /// Open or closed loop.
+        #[serde(rename = "loop")]
+        loop_: Loop,
+    },
+}
+
+fn default_cube_goal() -> crate::cube::CubeGoal {
+    crate::cube::CubeGoal::Recentre
 }
 
 fn default_step() -> f64 {
@@ -172,6 +198,23 @@ impl Experiment {
                     )
                     .map(|_| ()),
                 ProcedureSpec::CheckSlip => sim.check_slip().map(|_| ()),
+                ProcedureSpec::CubeReconfigurable {
+                    axis,
+                    target,
+                    step,
+                    goal,
+                    stagger,
+                    loop_,
+                } => crate::cube::reconfigurable_cube(
+                    &mut sim,
+                    &Vector3::from(*axis),
+                    target.to_radians(),
+                    step.to_radians(),
+                    *goal,
+                    *stagger,
+                    *loop_,
+                )
+                .map(|_| ()),
             };
             progress(k + 1, total, &format!("{p:?}"));
             if let Err(e) = r {

@@ -6,6 +6,7 @@
 pub mod arms;
 pub mod bench;
 pub mod compliance;
+pub mod cube;
 pub mod edge;
 pub mod error;
 pub mod experiment;

@@ -631,6 +631,10 @@ impl Sim {
             let r_f = self.bench.fingers[i].radius;
             let centre_f = arm.believed_fingertip() * Point3::new(-r_f, 0.0, 0.0);
             let in_o = self.object_believed.inverse() * centre_f;
+            if let Some(g) = crate::cube::face_contact_frame(&self.bench, &in_o.coords) {
+                g_oc.push(g);
+                continue;
+            }
             let (u, v) = Surface::Sphere { r: r_o }
                 .inverse(&(in_o.coords.normalize() * r_o), (0.0, 0.0))
                 .map_err(|e| perr(name, e))?;
@@ -669,6 +673,10 @@ impl Sim {
                 let r_f = self.bench.fingers[i].radius;
                 let centre_f =
                     g_po.inverse() * (arm.fingertip_at(&q[i]) * Point3::new(-r_f, 0.0, 0.0));
+                if let Some(g) = crate::cube::face_contact_frame(&self.bench, &centre_f.coords) {
+                    g_oc[i] = g;
+                    continue;
+                }
                 let (u, v) = Surface::Sphere { r: r_o }
                     .inverse(&(centre_f.coords.normalize() * r_o), (0.0, 0.0))
                     .map_err(|e| perr(name, e))?;
@@ -1164,7 +1172,7 @@ fn ik_near(
         })
 }
 
-fn rk4(pair: &ContactPair, a: &[f64; 5], vel: &[f64; 6], h: f64) -> contact::Result<[f64; 5]> {
+pub(crate) fn rk4(pair: &ContactPair, a: &[f64; 5], vel: &[f64; 6], h: f64) -> contact::Result<[f64; 5]> {
     let add = |x: &[f64; 5], k: &[f64; 5], s: f64| -> [f64; 5] {
         std::array::from_fn(|j| x[j] + s * k[j])
     };

@@ -302,7 +302,7 @@ impl CubeNet {
                 }
             }
         }
-        if !(t_exit <= 1.0) {
+        if t_exit.is_nan() || t_exit > 1.0 {
             return Ok(None);
         }
         let at = [from[0] + t_exit * d[0], from[1] + t_exit * d[1]];

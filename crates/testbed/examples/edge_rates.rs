@@ -24,8 +24,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             },
         )?;
         let mean = r.detect_distance.iter().sum::<f64>() / r.detect_distance.len().max(1) as f64;
-        let min = r.detect_distance.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = r.detect_distance.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = r
+            .detect_distance
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        let max = r
+            .detect_distance
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
         println!(
             "{}",
             serde_json::json!({

@@ -232,7 +232,10 @@ impl CubeHand {
     /// the face by the grasp's squeeze.
     pub fn pose(&self, sim: &Sim, i: usize, face: usize, s: &[f64; 5]) -> Result<Isometry3<f64>> {
         let f = self.finger(i)?;
-        let frame = self.net.face_frame(face).map_err(|e| perr("cube pose", e))?;
+        let frame = self
+            .net
+            .face_frame(face)
+            .map_err(|e| perr("cube pose", e))?;
         let g = f.pair.relative_pose(s).map_err(|e| perr("cube pose", e))?;
         // The model puts the centre r_roll from the face; the grasp's is r_f − δ.
         let g = Isometry3::translation(0.0, 0.0, f.r_roll - (self.r_f - f.depth)) * g;
@@ -259,8 +262,12 @@ impl CubeHand {
         guess: &[f64; 5],
     ) -> Result<[f64; 5]> {
         let f = self.finger(i)?;
-        let frame = self.net.face_frame(face).map_err(|e| perr("cube state", e))?;
-        let g_of = sim.object_believed.inverse() * g_pf * Isometry3::translation(-self.r_f, 0.0, 0.0);
+        let frame = self
+            .net
+            .face_frame(face)
+            .map_err(|e| perr("cube state", e))?;
+        let g_of =
+            sim.object_believed.inverse() * g_pf * Isometry3::translation(-self.r_f, 0.0, 0.0);
         let local = frame.inverse() * g_of;
         let (u, v) = (local.translation.vector.x, local.translation.vector.y);
         let r_model = local.rotation * f.r_c.inverse();
@@ -271,7 +278,6 @@ impl CubeHand {
         let psi = fit_psi(&f.pair, &[u_f, v_f, u, v, guess[4]], &r_model);
         Ok([u_f, v_f, u, v, psi])
     }
-
 }
 
 /// ψ whose relative orientation (the pair's relative pose at (u_f, v_f, u, v, ψ)) is nearest
@@ -279,8 +285,7 @@ impl CubeHand {
 fn fit_psi(pair: &ContactPair, a: &[f64; 5], r_model: &UnitQuaternion<f64>) -> f64 {
     {
         let err = |psi: f64| -> f64 {
-            pair
-                .relative_pose(&[a[0], a[1], a[2], a[3], psi])
+            pair.relative_pose(&[a[0], a[1], a[2], a[3], psi])
                 .map(|g| g.rotation.angle_to(r_model))
                 .unwrap_or(f64::INFINITY)
         };
@@ -331,7 +336,8 @@ impl CubeHand {
         let a = self.net.half();
         let arm = sim.arms.arm(i)?;
         let d_o = sim.object_believed.rotation.inverse() * (arm.station().rotation * Vector3::x());
-        let c0 = (sim.object_believed.inverse() * f.grasp * Point3::new(-self.r_f, 0.0, 0.0)).coords;
+        let c0 =
+            (sim.object_believed.inverse() * f.grasp * Point3::new(-self.r_f, 0.0, 0.0)).coords;
         let offset = a + self.r_f - f.depth;
         let mut best: Option<(f64, usize, Vector3<f64>)> = None;
         for (face, n) in contact::cube::FACE_NORMALS {
@@ -342,16 +348,23 @@ impl CubeHand {
             }
             let s = (offset - n.dot(&c0)) / nd;
             let p = c0 + d_o * s;
-            let frame = self.net.face_frame(face).map_err(|e| perr("cube home", e))?;
+            let frame = self
+                .net
+                .face_frame(face)
+                .map_err(|e| perr("cube home", e))?;
             let l = frame.inverse() * Point3::from(p);
             let over = (l.x.abs() - a).max(l.y.abs() - a).max(0.0);
             let score = over + if face == prefer { 0.0 } else { 1e-9 };
-            if best.as_ref().is_none_or(|b| score < b.0) {
+            if best.as_ref().map_or(true, |b| score < b.0) {
                 best = Some((score, face, p));
             }
         }
-        let (_, face, p) = best.ok_or_else(|| perr("cube home", "no face meets the station line"))?;
-        let frame = self.net.face_frame(face).map_err(|e| perr("cube home", e))?;
+        let (_, face, p) =
+            best.ok_or_else(|| perr("cube home", "no face meets the station line"))?;
+        let frame = self
+            .net
+            .face_frame(face)
+            .map_err(|e| perr("cube home", e))?;
         let l = frame.inverse() * Point3::from(p);
         let m = a - 0.05;
         let centre = frame * Point3::new(l.x.clamp(-m, m), l.y.clamp(-m, m), -(self.r_f - f.depth));
@@ -471,7 +484,8 @@ pub fn reconfigure_cube_finger(
     let mut face = cur.face;
     if home.face != cur.face {
         // Leg 1: roll to the shared edge on the current face (the home clamped to this face).
-        let (_, axis, _) = CubeNet::fold(cur.face, home.face).map_err(|e| perr("face switch", e))?;
+        let (_, axis, _) =
+            CubeNet::fold(cur.face, home.face).map_err(|e| perr("face switch", e))?;
         let edge_goal = {
             let a = hand.net.half();
             let n_to = CubeNet::normal(home.face).map_err(|e| perr("face switch", e))?;
@@ -536,7 +550,9 @@ pub fn reconfigure_cube_finger(
             for k in 1..=m {
                 let r = UnitQuaternion::from_axis_angle(&ax, beta * k as f64 / m as f64);
                 let about = Isometry3::from_parts(Translation3::from(e - r * e), r);
-                poses.push(sim.object_believed * about * g_of * Isometry3::translation(hand.r_f, 0.0, 0.0));
+                poses.push(
+                    sim.object_believed * about * g_of * Isometry3::translation(hand.r_f, 0.0, 0.0),
+                );
             }
         }
         let path = path_through(sim, hand, i, &poses, &mut out.pruned)?;
@@ -566,7 +582,7 @@ pub fn reconfigure_cube_finger(
 /// share is 1/3 instead of 1/2 (a vertical edge unloads a side column).
 pub fn edge_call_any_side(rule: &EdgeRule, r: &[f64; 6]) -> EdgeCall {
     let total: f64 = r.iter().sum();
-    if !(total >= rule.min_total) {
+    if total.is_nan() || total < rule.min_total {
         return EdgeCall::NoContact;
     }
     let sides: [(&[usize], f64); 4] = [
@@ -670,7 +686,10 @@ pub fn reconfigurable_cube(
         Loop::Closed => "reconfigurable cube (closed loop)",
     };
     if !(step.is_finite() && step > 0.0 && target.is_finite() && target > 0.0) {
-        return Err(perr(name, format!("step {step} and target {target} must be positive")));
+        return Err(perr(
+            name,
+            format!("step {step} and target {target} must be positive"),
+        ));
     }
     let mut hand = CubeHand::from_grasp(sim)?;
     hand.stagger = if stagger.is_finite() { stagger } else { 0.0 };
@@ -678,7 +697,8 @@ pub fn reconfigurable_cube(
     rec.target = target;
     rec.axis = Some([axis.x, axis.y, axis.z]);
     rec.model = Some("Pcwf".into());
-    rec.notes.push(format!("goal: {goal:?}, stagger {stagger} in"));
+    rec.notes
+        .push(format!("goal: {goal:?}, stagger {stagger} in"));
     let mut done = 0.0;
     let mut stop = "reached the target".to_string();
     'steps: while done < target - 1e-9 && !sim.world.dropped() {
@@ -729,7 +749,10 @@ pub fn reconfigurable_cube(
                 }
             }
             if sim.world.dropped() {
-                stop = format!("dropped during reconfiguration after {:.1}°", done.to_degrees());
+                stop = format!(
+                    "dropped during reconfiguration after {:.1}°",
+                    done.to_degrees()
+                );
                 break 'steps;
             }
         }
@@ -738,7 +761,10 @@ pub fn reconfigurable_cube(
             rec.commands_before += b;
             rec.commands_after += a;
             if sim.world.dropped() {
-                stop = format!("dropped while checking slip after {:.1}°", done.to_degrees());
+                stop = format!(
+                    "dropped while checking slip after {:.1}°",
+                    done.to_degrees()
+                );
                 break;
             }
         }

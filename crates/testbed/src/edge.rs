@@ -61,7 +61,7 @@ impl EdgeRule {
     /// [`EdgeDetector`]).
     pub fn classify(&self, r: &[f64; SENSORS_PER_FINGER]) -> EdgeCall {
         let total: f64 = r.iter().sum();
-        if !(total >= self.min_total) {
+        if total.is_nan() || total < self.min_total {
             return EdgeCall::NoContact;
         }
         let top: f64 = TOP_SENSORS.iter().map(|&k| r[k]).sum();

@@ -1172,7 +1172,12 @@ fn ik_near(
         })
 }
 
-pub(crate) fn rk4(pair: &ContactPair, a: &[f64; 5], vel: &[f64; 6], h: f64) -> contact::Result<[f64; 5]> {
+pub(crate) fn rk4(
+    pair: &ContactPair,
+    a: &[f64; 5],
+    vel: &[f64; 6],
+    h: f64,
+) -> contact::Result<[f64; 5]> {
     let add = |x: &[f64; 5], k: &[f64; 5], s: f64| -> [f64; 5] {
         std::array::from_fn(|j| x[j] + s * k[j])
     };

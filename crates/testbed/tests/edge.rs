@@ -9,9 +9,15 @@ use testbed::Bench;
 fn rule_on_readings() {
     let rule = EdgeRule::default();
     // All six loaded: a face (Fig 6.18 a).
-    assert_eq!(rule.classify(&[1.0, 0.8, 0.9, 1.1, 0.8, 0.7]), EdgeCall::Face);
+    assert_eq!(
+        rule.classify(&[1.0, 0.8, 0.9, 1.1, 0.8, 0.7]),
+        EdgeCall::Face
+    );
     // Top sensors 1, 2, 6 empty: an edge (Fig 6.18 b).
-    assert_eq!(rule.classify(&[0.0, 0.05, 1.2, 1.5, 1.1, 0.0]), EdgeCall::Edge);
+    assert_eq!(
+        rule.classify(&[0.0, 0.05, 1.2, 1.5, 1.1, 0.0]),
+        EdgeCall::Edge
+    );
     assert_eq!(rule.classify(&[0.0; 6]), EdgeCall::NoContact);
     let mut d = EdgeDetector::new(rule);
     assert!(!d.update(&[0.0, 0.0, 1.0, 1.0, 1.0, 0.0]));

@@ -12,8 +12,6 @@
 //! face is the one the finger is on (the contact on the fingertip moves off its tip by the
 //! turn); past 45° it is the next face, and the finger switches faces across the vertical edge.
 
-use std::f64::consts::PI;
-
 use contact::cube::CubeNet;
 use contact::rolling::ContactPair;
 use contact::surface::Surface;
@@ -25,7 +23,7 @@ use crate::bench::{Bench, ObjectKind};
 use crate::edge::{clipped_sensor_forces, EdgeCall, EdgeRule};
 use crate::error::{Result, TestbedError};
 use crate::log::ProcedureRecord;
-use crate::procedures::{rk4, Loop, Motion, Paths, Sim};
+use crate::procedures::{fit_psi, flow_states, Loop, Motion, Paths, Sim};
 
 fn perr(procedure: &str, e: impl std::fmt::Display) -> TestbedError {
     TestbedError::Procedure {
@@ -275,42 +273,8 @@ impl CubeHand {
         let (u_f, v_f) = Surface::Sphere { r: self.r_f }
             .inverse(&(towards * self.r_f), (guess[0], guess[1]))
             .map_err(|e| perr("cube state", e))?;
-        let psi = fit_psi(&f.pair, &[u_f, v_f, u, v, guess[4]], &r_model);
+        let psi = fit_psi(&f.pair, &[u_f, v_f, u, v, guess[4]], &r_model, guess[4]);
         Ok([u_f, v_f, u, v, psi])
-    }
-}
-
-/// ψ whose relative orientation (the pair's relative pose at (u_f, v_f, u, v, ψ)) is nearest
-/// `r_model`: a scan and a shrinking pattern search.
-fn fit_psi(pair: &ContactPair, a: &[f64; 5], r_model: &UnitQuaternion<f64>) -> f64 {
-    {
-        let err = |psi: f64| -> f64 {
-            pair.relative_pose(&[a[0], a[1], a[2], a[3], psi])
-                .map(|g| g.rotation.angle_to(r_model))
-                .unwrap_or(f64::INFINITY)
-        };
-        let mut best = a[4];
-        let mut be = err(best);
-        for k in 0..72 {
-            let psi = a[4] - PI + 2.0 * PI * k as f64 / 72.0;
-            let e = err(psi);
-            if e < be {
-                be = e;
-                best = psi;
-            }
-        }
-        let mut h = 2.0 * PI / 72.0;
-        for _ in 0..40 {
-            for cand in [best - h, best + h] {
-                let e = err(cand);
-                if e < be {
-                    be = e;
-                    best = cand;
-                }
-            }
-            h *= 0.6;
-        }
-        best
     }
 }
 
@@ -629,20 +593,8 @@ fn roll(
         report.stop,
         report.error
     ));
-    let mut states = vec![*from];
-    let mut a = *from;
-    for pass in &report.passes {
-        for f in &pass.plan.word.flows {
-            let mut vel = [0.0; 6];
-            vel[3 + f.field.min(1)] = f.time.signum();
-            let m = ((f.time.abs() / sim.options.flow_step).ceil() as usize).max(1);
-            let h = f.time.abs() / m as f64;
-            for _ in 0..m {
-                a = rk4(&finger.pair, &a, &vel, h).map_err(|e| perr("cube roll", e))?;
-                states.push(a);
-            }
-        }
-    }
+    let states = flow_states(&finger.pair, from, &report, sim.options.flow_step)
+        .map_err(|e| perr("cube roll", e))?;
     let half = hand.net.half();
     let overshoot = states
         .iter()

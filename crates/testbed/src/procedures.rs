@@ -530,35 +530,7 @@ impl Sim {
     }
 
     fn fit_psi(&self, a: &[f64; 5], r_model: &UnitQuaternion<f64>, guess: f64) -> Result<f64> {
-        let err = |psi: f64| -> f64 {
-            let s = [a[0], a[1], a[2], a[3], psi];
-            self.pair
-                .relative_pose(&s)
-                .map(|g| g.rotation.angle_to(r_model))
-                .unwrap_or(f64::INFINITY)
-        };
-        let mut best = guess;
-        let mut be = err(guess);
-        for k in 0..72 {
-            let psi = guess - PI + 2.0 * PI * k as f64 / 72.0;
-            let e = err(psi);
-            if e < be {
-                be = e;
-                best = psi;
-            }
-        }
-        let mut h = 2.0 * PI / 72.0;
-        for _ in 0..40 {
-            for cand in [best - h, best + h] {
-                let e = err(cand);
-                if e < be {
-                    be = e;
-                    best = cand;
-                }
-            }
-            h *= 0.6;
-        }
-        Ok(best)
+        Ok(fit_psi(&self.pair, a, r_model, guess))
     }
 
     /// Closed loop: contact coordinates from the sensors (§5.4): the finger's (u_f, v_f) from the
@@ -854,20 +826,9 @@ impl Sim {
             report.passes.iter().map(|p| p.plan.word.flows.len()).sum::<usize>()
         ));
         // Re-integrate each flow with fixed RK4 steps on contact's Eq 3.25 (dense samples).
-        let mut states: Vec<[f64; 5]> = vec![from];
-        let mut a = from;
-        for pass in &report.passes {
-            for f in &pass.plan.word.flows {
-                let mut vel = [0.0; 6];
-                vel[3 + f.field.min(1)] = f.time.signum();
-                let m = ((f.time.abs() / self.options.flow_step).ceil() as usize).max(1);
-                let hstep = f.time.abs() / m as f64;
-                for _ in 0..m {
-                    a = rk4(&self.pair, &a, &vel, hstep).map_err(|e| perr("reconfigure", e))?;
-                    states.push(a);
-                }
-            }
-        }
+        let states = flow_states(&self.pair, &from, &report, self.options.flow_step)
+            .map_err(|e| perr("reconfigure", e))?;
+        let a = states.last().copied().unwrap_or(from);
         let arm = self.arms.arm(i)?;
         let mut q_prev = arm.joints();
         let mut path = vec![q_prev];
@@ -1170,6 +1131,69 @@ fn ik_near(
             arm: i,
             message: "no IK solution within the joint limits".into(),
         })
+}
+
+/// ψ whose relative orientation (the pair's relative pose at (u_f, v_f, u_o, v_o, ψ)) is nearest
+/// `r_model`: a scan of 72 values around `guess`, then a shrinking pattern search.
+pub(crate) fn fit_psi(
+    pair: &ContactPair,
+    a: &[f64; 5],
+    r_model: &UnitQuaternion<f64>,
+    guess: f64,
+) -> f64 {
+    let err = |psi: f64| -> f64 {
+        let s = [a[0], a[1], a[2], a[3], psi];
+        pair.relative_pose(&s)
+            .map(|g| g.rotation.angle_to(r_model))
+            .unwrap_or(f64::INFINITY)
+    };
+    let mut best = guess;
+    let mut be = err(guess);
+    for k in 0..72 {
+        let psi = guess - PI + 2.0 * PI * k as f64 / 72.0;
+        let e = err(psi);
+        if e < be {
+            be = e;
+            best = psi;
+        }
+    }
+    let mut h = 2.0 * PI / 72.0;
+    for _ in 0..40 {
+        for cand in [best - h, best + h] {
+            let e = err(cand);
+            if e < be {
+                be = e;
+                best = cand;
+            }
+        }
+        h *= 0.6;
+    }
+    best
+}
+
+/// The states of a steering report's flows re-integrated from `from` with fixed RK4 steps of at
+/// most `flow_step` on the pair's Eq 3.25 (g1 = ω_x, g2 = ω_y), `from` first.
+pub(crate) fn flow_states(
+    pair: &ContactPair,
+    from: &[f64; 5],
+    report: &steer::SteerReport,
+    flow_step: f64,
+) -> contact::Result<Vec<[f64; 5]>> {
+    let mut states: Vec<[f64; 5]> = vec![*from];
+    let mut a = *from;
+    for pass in &report.passes {
+        for f in &pass.plan.word.flows {
+            let mut vel = [0.0; 6];
+            vel[3 + f.field.min(1)] = f.time.signum();
+            let m = ((f.time.abs() / flow_step).ceil() as usize).max(1);
+            let hstep = f.time.abs() / m as f64;
+            for _ in 0..m {
+                a = rk4(pair, &a, &vel, hstep)?;
+                states.push(a);
+            }
+        }
+    }
+    Ok(states)
 }
 
 pub(crate) fn rk4(

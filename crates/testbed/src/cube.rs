@@ -436,6 +436,20 @@ pub fn reconfigure_cube_finger(
             }
         }
     };
+    reconfigure_to(sim, hand, i, cur, home, lp)
+}
+
+/// Roll finger `i` from its contact `cur` to `home` (any face adjacent to `cur.face` or the same
+/// face): on another face, roll to the shared edge, turn the contact normal about the edge onto
+/// the new face (§5.9, §6.3.2) and roll on there; pruned IK throughout (§6.4.4).
+pub fn reconfigure_to(
+    sim: &mut Sim,
+    hand: &CubeHand,
+    i: usize,
+    cur: CubeContact,
+    home: CubeContact,
+    lp: Loop,
+) -> Result<CubeReconfig> {
     let mut out = CubeReconfig {
         commands: (0, 0),
         error: 0.0,
@@ -464,14 +478,13 @@ pub fn reconfigure_cube_finger(
             if dv.abs() > 0.5 {
                 g[3] = dv.signum() * m;
             }
-            // Keep the orientation the home asks for (on the current face).
-            let h = hand.state_on(
-                sim,
-                i,
-                cur.face,
-                &hand.pose(sim, i, home.face, &home.state)?,
-                &state,
-            )?;
+            // Keep the orientation the home asks for (on the current face) where the current
+            // face's chart has it; else (e.g. a finger that will point down onto the top face)
+            // keep the current orientation and only roll to the edge (§6.3.2).
+            let h = hand
+                .pose(sim, i, home.face, &home.state)
+                .and_then(|g_home| hand.state_on(sim, i, cur.face, &g_home, &state))
+                .unwrap_or(state);
             [h[0], h[1], g[2], g[3], h[4]]
         };
         let (c, e, o) = roll(sim, hand, i, face, &state, &edge_goal, &mut out.pruned)?;

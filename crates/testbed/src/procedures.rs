@@ -624,35 +624,7 @@ impl Sim {
     }
 
     fn fit_psi(&self, a: &[f64; 5], r_model: &UnitQuaternion<f64>, guess: f64) -> Result<f64> {
-        let err = |psi: f64| -> f64 {
-            let s = [a[0], a[1], a[2], a[3], psi];
-            self.pair
-                .relative_pose(&s)
-                .map(|g| g.rotation.angle_to(r_model))
-                .unwrap_or(f64::INFINITY)
-        };
-        let mut best = guess;
-        let mut be = err(guess);
-        for k in 0..72 {
-            let psi = guess - PI + 2.0 * PI * k as f64 / 72.0;
-            let e = err(psi);
-            if e < be {
-                be = e;
-                best = psi;
-            }
-        }
-        let mut h = 2.0 * PI / 72.0;
-        for _ in 0..40 {
-            for cand in [best - h, best + h] {
-                let e = err(cand);
-                if e < be {
-                    be = e;
-                    best = cand;
-                }
-            }
-            h *= 0.6;
-        }
-        Ok(best)
+        Ok(fit_psi(&self.pair, a, r_model, guess))
     }
 
     /// The object's pose as finger `i`'s reconfiguration sees it: the believed pose moved by the
@@ -792,6 +764,10 @@ impl Sim {
             let r_f = self.bench.fingers[i].radius;
             let centre_f = arm.believed_fingertip() * Point3::new(-r_f, 0.0, 0.0);
             let in_o = self.object_believed.inverse() * centre_f;
+            if let Some(g) = crate::cube::face_contact_frame(&self.bench, &in_o.coords) {
+                g_oc.push(g);
+                continue;
+            }
             let (u, v) = Surface::Sphere { r: r_o }
                 .inverse(&(in_o.coords.normalize() * r_o), (0.0, 0.0))
                 .map_err(|e| perr(name, e))?;
@@ -830,6 +806,10 @@ impl Sim {
                 let r_f = self.bench.fingers[i].radius;
                 let centre_f =
                     g_po.inverse() * (arm.fingertip_at(&q[i]) * Point3::new(-r_f, 0.0, 0.0));
+                if let Some(g) = crate::cube::face_contact_frame(&self.bench, &centre_f.coords) {
+                    g_oc[i] = g;
+                    continue;
+                }
                 let (u, v) = Surface::Sphere { r: r_o }
                     .inverse(&(centre_f.coords.normalize() * r_o), (0.0, 0.0))
                     .map_err(|e| perr(name, e))?;
@@ -1051,20 +1031,9 @@ impl Sim {
             report.passes.iter().map(|p| p.plan.word.flows.len()).sum::<usize>()
         ));
         // Re-integrate each flow with fixed RK4 steps on contact's Eq 3.25 (dense samples).
-        let mut states: Vec<[f64; 5]> = vec![from];
-        let mut a = from;
-        for pass in &report.passes {
-            for f in &pass.plan.word.flows {
-                let mut vel = [0.0; 6];
-                vel[3 + f.field.min(1)] = f.time.signum();
-                let m = ((f.time.abs() / self.options.flow_step).ceil() as usize).max(1);
-                let hstep = f.time.abs() / m as f64;
-                for _ in 0..m {
-                    a = rk4(&self.pair, &a, &vel, hstep).map_err(|e| perr("reconfigure", e))?;
-                    states.push(a);
-                }
-            }
-        }
+        let states = flow_states(&self.pair, &from, &report, self.options.flow_step)
+            .map_err(|e| perr("reconfigure", e))?;
+        let a = states.last().copied().unwrap_or(from);
         let arm = self.arms.arm(i)?;
         let mut q_prev = arm.joints();
         let mut path = vec![q_prev];
@@ -1371,6 +1340,69 @@ pub(crate) fn ik_near(
             arm: i,
             message: "no IK solution within the joint limits".into(),
         })
+}
+
+/// ψ whose relative orientation (the pair's relative pose at (u_f, v_f, u_o, v_o, ψ)) is nearest
+/// `r_model`: a scan of 72 values around `guess`, then a shrinking pattern search.
+pub(crate) fn fit_psi(
+    pair: &ContactPair,
+    a: &[f64; 5],
+    r_model: &UnitQuaternion<f64>,
+    guess: f64,
+) -> f64 {
+    let err = |psi: f64| -> f64 {
+        let s = [a[0], a[1], a[2], a[3], psi];
+        pair.relative_pose(&s)
+            .map(|g| g.rotation.angle_to(r_model))
+            .unwrap_or(f64::INFINITY)
+    };
+    let mut best = guess;
+    let mut be = err(guess);
+    for k in 0..72 {
+        let psi = guess - PI + 2.0 * PI * k as f64 / 72.0;
+        let e = err(psi);
+        if e < be {
+            be = e;
+            best = psi;
+        }
+    }
+    let mut h = 2.0 * PI / 72.0;
+    for _ in 0..40 {
+        for cand in [best - h, best + h] {
+            let e = err(cand);
+            if e < be {
+                be = e;
+                best = cand;
+            }
+        }
+        h *= 0.6;
+    }
+    best
+}
+
+/// The states of a steering report's flows re-integrated from `from` with fixed RK4 steps of at
+/// most `flow_step` on the pair's Eq 3.25 (g1 = ω_x, g2 = ω_y), `from` first.
+pub(crate) fn flow_states(
+    pair: &ContactPair,
+    from: &[f64; 5],
+    report: &steer::SteerReport,
+    flow_step: f64,
+) -> contact::Result<Vec<[f64; 5]>> {
+    let mut states: Vec<[f64; 5]> = vec![*from];
+    let mut a = *from;
+    for pass in &report.passes {
+        for f in &pass.plan.word.flows {
+            let mut vel = [0.0; 6];
+            vel[3 + f.field.min(1)] = f.time.signum();
+            let m = ((f.time.abs() / flow_step).ceil() as usize).max(1);
+            let hstep = f.time.abs() / m as f64;
+            for _ in 0..m {
+                a = rk4(pair, &a, &vel, hstep)?;
+                states.push(a);
+            }
+        }
+    }
+    Ok(states)
 }
 
 pub(crate) fn rk4(

@@ -82,8 +82,8 @@ pub struct RunLog {
     #[serde(default)]
     pub procedures: Vec<ProcedureRecord>,
     /// Decimation of the step records (0 or 1: every world step). With `every = N` a world step
-    /// is recorded when it is the first or last step of a phase, when it changes the drop flag,
-    /// when the object has moved by more than [`OBJECT_MOVE`] in or [`OBJECT_TURN`] rad since
+    /// is recorded when it is the first or last step of a phase, when it changes the drop flag
+    /// or a contact's touching or slipping flag, when the object has moved by more than [`OBJECT_MOVE`] in or [`OBJECT_TURN`] rad since
     /// the last recorded step, or when N steps have passed since the last recorded one; the run's last step is always
     /// there. Every joint command is kept in [`RunLog::commands`] whatever `every` is; events and
     /// procedure records are never decimated.
@@ -219,7 +219,14 @@ impl RunLog {
         self.world_steps += 1;
         let changed = match self.steps.last() {
             None => true,
-            Some(p) => p.phase != phase || p.dropped != report.dropped,
+            Some(p) => {
+                p.phase != phase
+                    || p.dropped != report.dropped
+                    || p.contacts
+                        .iter()
+                        .zip(&contacts)
+                        .any(|(a, b)| a.active != b.active || a.slipping != b.slipping)
+            }
         };
         if self.every > 1 {
             if changed {

@@ -604,7 +604,11 @@ pub fn bracket_flow(
     let first = sim.log.steps.len();
     let mut paths: Paths = vec![None; sim.arms.len()];
     paths[finger] = Some(path);
-    let commands = sim.execute(&format!("bracket {kind:?} finger {}", finger + 1), &paths)?;
+    // Every world step of the motion is kept: the wrist path is drawn from them (Figs 5.25–5.26).
+    let every = std::mem::replace(&mut sim.log.every, 1);
+    let commands = sim.execute(&format!("bracket {kind:?} finger {}", finger + 1), &paths);
+    sim.log.every = every;
+    let commands = commands?;
     let measured_end = measured_state(sim, finger, &measured_start)?;
     let arm = sim.arms.arm(finger)?;
     let st = arm.station();

@@ -426,19 +426,17 @@ pub fn verification(opts: &SuiteOptions) -> Result<Section, CliError> {
          fingertips themselves give 8 lbf/in in series."
             .into(),
         "What differs: the index measures how far the fingers go in at the force where the \
-         fuzzy loop stops (the sensors' largest reading, ≈1.8–3 V here), so it orders objects by \
-         compliance only where that force is alike. On the balls it is of the same order (the \
-         soft ball ≈2–2.5 lbf per finger, the stiffer ≈0.7–1 lbf) and the soft ball's index is \
-         far above the stiffer one's; on the soft ball one or two fingers per trial run to the \
-         loop's 40-round cap with |Δx| still above 0.05 in (the table counts the trials in \
-         which every finger settled); the grasp holds. On the rigid cube the loop does not \
-         settle at all: the rigid face takes the largest sensor from 0 to ≈3.8 V within one \
-         0.83 in step of the controller, so every finger oscillates between 0.3 in short of \
-         the face and 0.53 in into it for the 40 rounds and stops at the deep end (≈4.2 lbf), \
-         which puts the cube's index above the stiffer ball's. The dissertation's cube came \
-         from a loop that settled on its physical fingertips. The stiffer ball's index is \
-         also far below the dissertation's 0.08: with 8 lbf/in fingertips in series the \
-         simulated fingers go in ≈0.1–0.19 in, and the lens of two spheres is small there."
+         fuzzy loop stops (the sensors' largest reading, ≈2 V here), so it orders objects by \
+         compliance where that force is alike. With the loop's step halved at each reversal \
+         (decision 0660) every finger settles within a few rounds on all three objects and the \
+         order is the dissertation's, soft ball > stiffer ball > cube, the trials not \
+         overlapping (the gaps above). The soft ball's index is close to the soccer ball's 0.16; \
+         the stiffer ball's and the cube's are an order of magnitude below 0.08 and 0.05/0.03: \
+         with 8 lbf/in fingertips in series the simulated fingers go only ≈0.13–0.15 in into \
+         the rubber ball and ≈0.07 in into the rigid cube at ≈0.6–0.8 lbf, where the lens of two \
+         spheres (or Eq 5.5's cap) is a small part of the fingertip. The dissertation's numbers \
+         imply softer fingertips or a deeper squeeze than our fingertip model has; the order, \
+         not the values, is what the simulation reproduces."
             .into(),
         "Lie-bracket verification (§5.12): robot 1 holds the ball with the other three and \
          executes the word on the still ball (Eq 3.28 with V = 0): the twist is planned by \

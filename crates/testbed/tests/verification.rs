@@ -22,7 +22,7 @@ fn acquired() -> Sim {
 }
 
 #[test]
-fn the_softer_ball_has_the_larger_compliance_index_and_the_trials_do_not_overlap() {
+fn compliance_orders_soft_ball_stiffer_ball_cube_and_the_trials_do_not_overlap() {
     let cfg = ComplianceConfig {
         trials: 2,
         ..ComplianceConfig::default()
@@ -30,11 +30,12 @@ fn the_softer_ball_has_the_larger_compliance_index_and_the_trials_do_not_overlap
     let opts = ProcedureOptions::default();
     let soft = compliance_trials(&soft_ball(), &opts, &cfg).unwrap();
     let stiff = compliance_trials(&Bench::ball(), &opts, &cfg).unwrap();
-    for s in [&soft, &stiff] {
+    let cube = compliance_trials(&Bench::cube(), &opts, &cfg).unwrap();
+    for s in [&soft, &stiff, &cube] {
         assert_eq!(s.trials.len(), 2);
         for t in &s.trials {
-            // (Whether each finger's fuzzy loop settled is data: the soft ball's sometimes
-            // does not within 40 rounds; the grasp still holds.)
+            // Every finger's fuzzy loop settles (step halved at each reversal, decision 0660).
+            assert!(t.settled, "{}: rounds {:?}", s.object, t.rounds);
             assert_eq!(t.rounds.len(), 4);
             assert!(t.stop.starts_with("lifted"), "{}", t.stop);
             assert!(t.index > 0.0 && t.index < 1.0, "index {}", t.index);
@@ -46,12 +47,13 @@ fn the_softer_ball_has_the_larger_compliance_index_and_the_trials_do_not_overlap
         assert_ne!(s.trials[0].offset, s.trials[1].offset);
         assert_ne!(s.trials[0].index, s.trials[1].index);
     }
-    let gap = ordering_gap(&[soft.clone(), stiff.clone()]);
+    let gap = ordering_gap(&[soft.clone(), stiff.clone(), cube.clone()]);
     assert!(
         gap > 0.0,
-        "soft {:?} vs stiff {:?}",
+        "soft {:?} vs stiff {:?} vs cube {:?}",
         soft.indices(),
-        stiff.indices()
+        stiff.indices(),
+        cube.indices()
     );
 }
 

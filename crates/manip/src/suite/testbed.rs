@@ -28,31 +28,42 @@ struct Row {
 
 fn rows(quick: bool) -> Vec<Row> {
     let z = include_str!("../../../../examples/table-6.1-z-rotation.toml");
+    // Table 6.1's trials in its order (1–6), then the z rotation run to its limit.
     let mut v = vec![
         Row {
-            label: "fixed point, z rotation to 90°, PCwF",
+            label: "1: fixed point, y translation 6 in, PCwF",
+            text: include_str!("../../../../examples/table-6.1-y-translation.toml").into(),
+            dissertation: "5 in held; 6 in dropped the ball",
+        },
+        Row {
+            label: "2: fixed point, (1,0,1)/√2 translation 6 in, PCwF",
+            text: include_str!("../../../../examples/table-6.1-xz-translation.toml").into(),
+            dissertation: "5 in",
+        },
+        Row {
+            label: "3: fixed point, z rotation to 90°, PCwF",
             text: z.to_string(),
             dissertation: "31° (slip); limited near 45° (robot 3 links 2, 3 in line)",
         },
         Row {
-            label: "fixed point, z rotation to its limit (360° asked), PCwF",
-            text: z.replace("amount = 90.0", "amount = 360.0"),
-            dissertation: "limited near 45°",
-        },
-        Row {
-            label: "fixed point, x rotation, SF",
+            label: "4: fixed point, x rotation, SF",
             text: include_str!("../../../../examples/table-6.1-x-rotation-sf.toml").into(),
             dissertation: "45°",
         },
         Row {
-            label: "fixed point, x rotation, CF",
+            label: "5: fixed point, x rotation, CF",
             text: include_str!("../../../../examples/table-6.1-x-rotation-cf.toml").into(),
             dissertation: "53°",
         },
         Row {
-            label: "fixed point, y translation 6 in",
-            text: include_str!("../../../../examples/table-6.1-y-translation.toml").into(),
-            dissertation: "5 in held; 6 in dropped the ball",
+            label: "6: fixed point, (1,1,1)/√3 rotation 45°, PCwF",
+            text: include_str!("../../../../examples/table-6.1-111-rotation.toml").into(),
+            dissertation: "no amount reported",
+        },
+        Row {
+            label: "3 to its limit: fixed point, z rotation (360° asked), PCwF",
+            text: z.replace("amount = 90.0", "amount = 360.0"),
+            dissertation: "limited near 45°",
         },
     ];
     if !quick {
@@ -134,7 +145,8 @@ pub fn manipulation(opts: &SuiteOptions) -> Result<Section, CliError> {
              shoulder-to-wrist distance stays near 26–27 of 34.05 inches, so the rotation goes on \
              until a joint limit or a collision between neighbouring arms stops it. Its 31° \
              stop was slip on a physical ball; the simulated grasp does not slip at that \
-             squeeze. Reconfiguration carries the ball past the fixed-point range as the \
+             squeeze; nor do the translations drop it at 6 inches (trials 1, 2). \
+             Reconfiguration carries the ball past the fixed-point range as the \
              dissertation intended, and further than its 60°; joint-3 limits and the \
              link capsules are our assumptions (docs/decisions/0650)."
                 .into(),

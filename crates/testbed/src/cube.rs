@@ -23,7 +23,7 @@ use crate::bench::{Bench, ObjectKind};
 use crate::edge::{clipped_sensor_forces, EdgeCall, EdgeRule};
 use crate::error::{Result, TestbedError};
 use crate::log::ProcedureRecord;
-use crate::procedures::{fit_psi, flow_states, Loop, Motion, Paths, Sim};
+use crate::procedures::{fit_psi, flow_states, Loop, Paths, Sim};
 
 fn perr(procedure: &str, e: impl std::fmt::Display) -> TestbedError {
     TestbedError::Procedure {
@@ -650,37 +650,13 @@ pub fn reconfigurable_cube(
         Loop::Open => "reconfigurable cube (open loop)",
         Loop::Closed => "reconfigurable cube (closed loop)",
     };
-    if !(step.is_finite() && step > 0.0 && target.is_finite() && target > 0.0) {
-        return Err(perr(
-            name,
-            format!("step {step} and target {target} must be positive"),
-        ));
-    }
     let mut hand = CubeHand::from_grasp(sim)?;
     hand.stagger = if stagger.is_finite() { stagger } else { 0.0 };
     let mut rec = ProcedureRecord::new(name);
-    rec.target = target;
-    rec.axis = Some([axis.x, axis.y, axis.z]);
-    rec.model = Some("Pcwf".into());
     rec.notes
         .push(format!("goal: {goal:?}, stagger {stagger} in"));
-    let mut done = 0.0;
-    let mut stop = "reached the target".to_string();
-    'steps: while done < target - 1e-9 && !sim.world.dropped() {
-        let t0 = std::time::Instant::now();
-        let this = step.min(target - done);
-        let r = sim.fixed_point(Motion::Rotation, axis, this, ContactModel::Pcwf)?;
-        rec.commands_before += r.commands_before;
-        rec.commands_after += r.commands_after;
-        done += r.achieved;
-        if sim.world.dropped() {
-            stop = format!("dropped during rotation at {:.1}°", done.to_degrees());
-            break;
-        }
-        if r.achieved < this - 1e-9 {
-            stop = format!("rotation stopped at {:.1}°: {}", done.to_degrees(), r.stop);
-            break;
-        }
+    let closed = lp == Loop::Closed;
+    sim.rotate_in_steps(rec, axis, (target, step), ContactModel::Pcwf, closed, |sim, rec, done| {
         for i in 0..sim.arms.len() {
             match reconfigure_cube_finger(sim, &hand, i, goal, lp) {
                 Ok(c) => {
@@ -705,38 +681,20 @@ pub fn reconfigurable_cube(
                     ));
                 }
                 Err(e) => {
-                    stop = format!(
+                    return Ok(Some(format!(
                         "reconfiguration of finger {} failed at {:.1}°: {e}",
                         i + 1,
                         done.to_degrees()
-                    );
-                    break 'steps;
+                    )));
                 }
             }
             if sim.world.dropped() {
-                stop = format!(
+                return Ok(Some(format!(
                     "dropped during reconfiguration after {:.1}°",
                     done.to_degrees()
-                );
-                break 'steps;
+                )));
             }
         }
-        if lp == Loop::Closed {
-            let (b, a) = sim.check_slip()?;
-            rec.commands_before += b;
-            rec.commands_after += a;
-            if sim.world.dropped() {
-                stop = format!(
-                    "dropped while checking slip after {:.1}°",
-                    done.to_degrees()
-                );
-                break;
-            }
-        }
-        rec.step_wall_times.push(t0.elapsed().as_secs_f64());
-    }
-    rec.achieved = done;
-    rec.stop = stop;
-    sim.log.procedures.push(rec.clone());
-    Ok(rec)
+        Ok(None)
+    })
 }

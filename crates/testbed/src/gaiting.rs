@@ -18,7 +18,7 @@ use contact::ContactModel;
 
 use crate::error::Result;
 use crate::log::ProcedureRecord;
-use crate::procedures::{equalise, perr, Motion, Paths, Sim};
+use crate::procedures::{equalise, perr, Paths, Sim};
 use crate::world::Status;
 
 /// Default retraction of a lifted fingertip along the contact normal, in: enough to clear the
@@ -188,44 +188,17 @@ impl Sim {
         model: ContactModel,
         retract: f64,
     ) -> Result<ProcedureRecord> {
-        let name = "gaiting";
-        if !(step.is_finite() && step > 0.0 && target.is_finite() && target > 0.0) {
-            return Err(perr(
-                name,
-                format!("step {step} and target {target} must be positive"),
-            ));
-        }
-        let mut rec = ProcedureRecord::new(name);
-        rec.target = target;
-        rec.axis = Some([axis.x, axis.y, axis.z]);
-        rec.model = Some(format!("{model:?}"));
-        let mut done = 0.0;
-        let mut stop = "reached the target".to_string();
-        'steps: while done < target - 1e-9 && !self.world.dropped() {
-            let t0 = std::time::Instant::now();
-            let this = step.min(target - done);
-            let r = self.fixed_point(Motion::Rotation, axis, this, model)?;
-            rec.commands_before += r.commands_before;
-            rec.commands_after += r.commands_after;
-            done += r.achieved;
-            if self.world.dropped() {
-                stop = format!("dropped during rotation at {:.1}°", done.to_degrees());
-                break;
-            }
-            if r.achieved < this - 1e-9 {
-                stop = format!("rotation stopped at {:.1}°: {}", done.to_degrees(), r.stop);
-                break;
-            }
-            for i in 0..self.arms.len() {
-                let (v, b, a) = match self.gait_finger(i, retract) {
+        let rec = ProcedureRecord::new("gaiting");
+        self.rotate_in_steps(rec, axis, (target, step), model, true, |sim, rec, done| {
+            for i in 0..sim.arms.len() {
+                let (v, b, a) = match sim.gait_finger(i, retract) {
                     Ok(x) => x,
                     Err(e) => {
-                        stop = format!(
+                        return Ok(Some(format!(
                             "gait of finger {} failed at {:.1}°: {e}",
                             i + 1,
                             done.to_degrees()
-                        );
-                        break 'steps;
+                        )));
                     }
                 };
                 rec.commands_before += b;
@@ -239,30 +212,15 @@ impl Sim {
                     v.rotation_deg,
                     v.squeeze_iterations
                 ));
-                if self.world.dropped() {
-                    stop = format!(
+                if sim.world.dropped() {
+                    return Ok(Some(format!(
                         "dropped while finger {} was lifted after {:.1}°",
                         i + 1,
                         done.to_degrees()
-                    );
-                    break 'steps;
+                    )));
                 }
             }
-            let (b, a) = self.check_slip()?;
-            rec.commands_before += b;
-            rec.commands_after += a;
-            if self.world.dropped() {
-                stop = format!(
-                    "dropped while checking slip after {:.1}°",
-                    done.to_degrees()
-                );
-                break;
-            }
-            rec.step_wall_times.push(t0.elapsed().as_secs_f64());
-        }
-        rec.achieved = done;
-        rec.stop = stop;
-        self.log.procedures.push(rec.clone());
-        Ok(rec)
+            Ok(None)
+        })
     }
 }

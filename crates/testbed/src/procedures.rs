@@ -1085,34 +1085,31 @@ impl Sim {
         Ok((b, a))
     }
 
-    /// Reconfigurable manipulation (Fig 5.29, §6.2): repeat {fixed-point rotation by `step`,
-    /// reconfigure each finger, (closed loop) check slip} until `target` is reached, a rotation
-    /// stops short, or the object drops.
-    pub fn reconfigurable(
+    /// The loop shared by reconfigurable manipulation (Fig 5.29, §6.2), finger gaiting and the
+    /// cube's reconfiguration: repeat {fixed-point rotation by `step` (rad) about `axis`,
+    /// `reposition` the fingers, the slip check (appendix C.10) if `slip_check`} until `target`
+    /// is reached, a rotation stops short, `reposition` returns a reason to stop, or the object
+    /// drops. `rec` arrives named (and with any notes); the loop fills in the rest and logs it.
+    pub(crate) fn rotate_in_steps(
         &mut self,
+        mut rec: ProcedureRecord,
         axis: &Vector3<f64>,
-        target: f64,
-        step: f64,
+        (target, step): (f64, f64),
         model: ContactModel,
-        lp: Loop,
+        slip_check: bool,
+        mut reposition: impl FnMut(&mut Sim, &mut ProcedureRecord, f64) -> Result<Option<String>>,
     ) -> Result<ProcedureRecord> {
-        let name = match lp {
-            Loop::Open => "reconfigurable (open loop)",
-            Loop::Closed => "reconfigurable (closed loop)",
-        };
         if !(step.is_finite() && step > 0.0 && target.is_finite() && target > 0.0) {
             return Err(perr(
-                name,
+                &rec.name,
                 format!("step {step} and target {target} must be positive"),
             ));
         }
-        let mut rec = ProcedureRecord::new(name);
         rec.target = target;
         rec.axis = Some([axis.x, axis.y, axis.z]);
         rec.model = Some(format!("{model:?}"));
         let mut done = 0.0;
         let mut stop = "reached the target".to_string();
-        let mut steps_wall = Vec::new();
         while done < target - 1e-9 && !self.world.dropped() {
             let t0 = std::time::Instant::now();
             let this = step.min(target - done);
@@ -1128,74 +1125,18 @@ impl Sim {
                 stop = format!("rotation stopped at {:.1}°: {}", done.to_degrees(), r.stop);
                 break;
             }
-            for i in 0..self.arms.len() {
-                match self.reconfigure_finger(i, lp) {
-                    Ok((b, a, err, st)) => {
-                        rec.commands_before += b;
-                        rec.commands_after += a;
-                        rec.notes.push(format!(
-                            "{:.1}°: finger {} steering {st}, error {err:.2e}",
-                            done.to_degrees(),
-                            i + 1
-                        ));
-                    }
-                    Err(e) => {
-                        stop = format!(
-                            "reconfiguration of finger {} failed at {:.1}°: {e}",
-                            i + 1,
-                            done.to_degrees()
-                        );
-                        break;
-                    }
-                }
-                if self.world.dropped() {
-                    break;
-                }
+            if let Some(why) = reposition(self, &mut rec, done)? {
+                stop = why;
+                break;
             }
             if self.world.dropped() {
                 stop = format!(
-                    "dropped during reconfiguration after {:.1}°",
+                    "dropped while repositioning after {:.1}°",
                     done.to_degrees()
                 );
                 break;
             }
-            if stop.starts_with("reconfiguration") {
-                break;
-            }
-            // Return error of each finger (true fingertip, station frame, §6.2.2).
-            let mut errs = Vec::new();
-            for i in 0..self.arms.len() {
-                let arm = self.arms.arm(i)?;
-                let st = arm.station().inverse();
-                let now = st * arm.fingertip();
-                let was = st * self.grasp_true[i];
-                let d = now.translation.vector - was.translation.vector;
-                errs.push([d.x, d.y, d.z]);
-            }
-            rec.return_errors.push(errs);
-            // Where each finger really touches the ball against where the plan put it: arc
-            // length on the ball between the true contact and the goal (u_o, v_o), in.
-            let r_o = self.bench.object.size;
-            let pose = self.world.object_pose();
-            let mut ce = Vec::new();
-            for i in 0..self.arms.len() {
-                let c = self.world.contacts()[i];
-                let e = match (c.active, self.goals.get(i).copied().flatten()) {
-                    (true, Some(g)) => {
-                        let p = (pose.inverse() * Point3::from(c.point)).coords;
-                        let q = Vector3::new(
-                            g[2].cos() * g[3].cos(),
-                            g[2].cos() * g[3].sin(),
-                            g[2].sin(),
-                        );
-                        p.angle(&q) * r_o
-                    }
-                    _ => f64::NAN,
-                };
-                ce.push(if e.is_finite() { Some(e) } else { None });
-            }
-            rec.contact_errors.push(ce);
-            if lp == Loop::Closed {
+            if slip_check {
                 let (b, a) = self.check_slip()?;
                 rec.commands_before += b;
                 rec.commands_after += a;
@@ -1207,13 +1148,102 @@ impl Sim {
                     break;
                 }
             }
-            steps_wall.push(t0.elapsed().as_secs_f64());
+            rec.step_wall_times.push(t0.elapsed().as_secs_f64());
         }
         rec.achieved = done;
         rec.stop = stop;
-        rec.step_wall_times = steps_wall;
         self.log.procedures.push(rec.clone());
         Ok(rec)
+    }
+
+    /// Reconfigurable manipulation (Fig 5.29, §6.2): repeat {fixed-point rotation by `step`,
+    /// reconfigure each finger, (closed loop) check slip} until `target` is reached, a rotation
+    /// stops short, or the object drops.
+    pub fn reconfigurable(
+        &mut self,
+        axis: &Vector3<f64>,
+        target: f64,
+        step: f64,
+        model: ContactModel,
+        lp: Loop,
+    ) -> Result<ProcedureRecord> {
+        let name = match lp {
+            Loop::Open => "reconfigurable (open loop)",
+            Loop::Closed => "reconfigurable (closed loop)",
+        };
+        let rec = ProcedureRecord::new(name);
+        let closed = lp == Loop::Closed;
+        self.rotate_in_steps(
+            rec,
+            axis,
+            (target, step),
+            model,
+            closed,
+            |sim, rec, done| {
+                for i in 0..sim.arms.len() {
+                    match sim.reconfigure_finger(i, lp) {
+                        Ok((b, a, err, st)) => {
+                            rec.commands_before += b;
+                            rec.commands_after += a;
+                            rec.notes.push(format!(
+                                "{:.1}°: finger {} steering {st}, error {err:.2e}",
+                                done.to_degrees(),
+                                i + 1
+                            ));
+                        }
+                        Err(e) => {
+                            return Ok(Some(format!(
+                                "reconfiguration of finger {} failed at {:.1}°: {e}",
+                                i + 1,
+                                done.to_degrees()
+                            )));
+                        }
+                    }
+                    if sim.world.dropped() {
+                        return Ok(Some(format!(
+                            "dropped during reconfiguration after {:.1}°",
+                            done.to_degrees()
+                        )));
+                    }
+                }
+                sim.record_return_errors(rec)?;
+                Ok(None)
+            },
+        )
+    }
+
+    /// After a reconfiguration: each finger's return error (true fingertip, station frame,
+    /// §6.2.2) and where it really touches the ball against where the plan put it (arc length on
+    /// the ball between the true contact and the goal (u_o, v_o), in).
+    fn record_return_errors(&self, rec: &mut ProcedureRecord) -> Result<()> {
+        let mut errs = Vec::new();
+        for i in 0..self.arms.len() {
+            let arm = self.arms.arm(i)?;
+            let st = arm.station().inverse();
+            let now = st * arm.fingertip();
+            let was = st * self.grasp_true[i];
+            let d = now.translation.vector - was.translation.vector;
+            errs.push([d.x, d.y, d.z]);
+        }
+        rec.return_errors.push(errs);
+        let r_o = self.bench.object.size;
+        let pose = self.world.object_pose();
+        let mut ce = Vec::new();
+        for i in 0..self.arms.len() {
+            let c = self.world.contacts()[i];
+            let e = match (c.active, self.goals.get(i).copied().flatten()) {
+                (true, Some(g)) => {
+                    let p = (pose.inverse() * Point3::from(c.point)).coords;
+                    let q =
+                        Vector3::new(g[2].cos() * g[3].cos(), g[2].cos() * g[3].sin(), g[2].sin());
+                    p.angle(&q) * r_o
+                }
+                _ => f64::NAN,
+            };
+            ce.push(if e.is_finite() { Some(e) } else { None });
+        }
+        rec.contact_errors.push(ce);
+        Ok(())
     }
 }
 

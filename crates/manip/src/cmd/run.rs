@@ -32,7 +32,7 @@ type Step = (&'static str, fn(&SuiteOptions) -> Result<Section, CliError>);
 
 /// The default suite, in report order.
 fn suite() -> Vec<Step> {
-    use crate::suite::{fuzzy, kinematics, steering, stratified, testbed, verification};
+    use crate::suite::{cube, fuzzy, kinematics, steering, stratified, testbed, verification};
     vec![
         ("car paths (Figs 4.4-4.6)", steering::car_paths),
         ("sphere on a plane (Figs 4.8-4.10)", steering::sphere_plane),
@@ -47,6 +47,7 @@ fn suite() -> Vec<Step> {
             testbed::manipulation,
         ),
         ("closed-loop manipulation (Table 6.5)", testbed::closed_loop),
+        ("the cube (Table 6.2, Fig 6.18)", cube::cube),
         ("stratified gripper (Fig 3.2)", stratified::gripper),
     ]
 }

@@ -2,6 +2,7 @@
 //! dissertation. Each function returns a report [`Section`](crate::report::Section) with its
 //! figures and machine-readable results.
 
+pub mod cube;
 pub mod fuzzy;
 pub mod kinematics;
 pub mod steering;

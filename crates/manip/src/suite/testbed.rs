@@ -77,12 +77,12 @@ fn rows(quick: bool) -> Vec<Row> {
 }
 
 /// A table header: the columns every manipulation table starts with, then `more`.
-fn header(more: &[&str]) -> Vec<String> {
+pub(crate) fn header(more: &[&str]) -> Vec<String> {
     [
         "experiment",
-        "ball rotation",
+        "object rotation",
         "axis error",
-        "ball",
+        "object",
         "stop reason",
     ]
     .iter()
@@ -92,7 +92,7 @@ fn header(more: &[&str]) -> Vec<String> {
 }
 
 /// The first cells of a table row (the columns of [`header`]).
-fn outcome_cells(label: &str, m: &testbed::Metrics, stop: String) -> Vec<String> {
+pub(crate) fn outcome_cells(label: &str, m: &testbed::Metrics, stop: String) -> Vec<String> {
     vec![
         label.to_string(),
         format!("{:.1}°", m.achieved_rotation_deg),
@@ -102,7 +102,7 @@ fn outcome_cells(label: &str, m: &testbed::Metrics, stop: String) -> Vec<String>
     ]
 }
 
-fn run(text: &str) -> Result<(RunLog, testbed::experiment::Outcome), CliError> {
+pub(crate) fn run(text: &str) -> Result<(RunLog, testbed::experiment::Outcome), CliError> {
     testbed::experiment::run_experiment(text).map_err(|e| CliError::internal(e.to_string()))
 }
 

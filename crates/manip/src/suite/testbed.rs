@@ -301,6 +301,7 @@ fn closed_rows(quick: bool) -> Vec<ClosedRow> {
     let open = include_str!("../../../../examples/table-6.4-open-loop-z-offsets.toml");
     let closed = include_str!("../../../../examples/table-6.5-closed-loop-z.toml");
     let axis = include_str!("../../../../examples/table-6.5-closed-loop-axis.toml");
+    let axis2 = include_str!("../../../../examples/table-6.5-closed-loop-axis-2.toml");
     vec![
         ClosedRow {
             label: "open loop, z, 1° zero offsets",
@@ -324,6 +325,14 @@ fn closed_rows(quick: bool) -> Vec<ClosedRow> {
             dissertation: "60° in 15° steps, then a singularity during the bracket trajectory calculations",
             why: "the singularity on the physical bench was one robot's; with SPEC.md's geometry \
                   and grasp the elbows stay clear of it (the safety check reports any limit)",
+        },
+        ClosedRow {
+            label: "closed loop, (−√3/2, −1/2, 1), no offsets",
+            text: shorten(axis2, quick),
+            dissertation: "50° in 10° steps; failed to set finger 4 during the second bracket, dropped the ball during a bracket after 50°",
+            why: "robot 4's wrist was failing on the physical bench (footnote 2 of §6.2.2), the \
+                  likely reason finger 4 did not set; with four working fingers and the damped slip check the simulated \
+                  grasp holds about this axis too",
         },
     ]
 }

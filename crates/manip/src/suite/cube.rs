@@ -5,7 +5,7 @@
 use crate::cmd::run::SuiteOptions;
 use crate::error::CliError;
 use crate::report::{Section, Table};
-use crate::suite::testbed::{header, outcome_cells, run};
+use crate::suite::testbed::{header, outcome_cells, run, stop_reason};
 use serde_json::json;
 use testbed::edge::{edge_rates, ApproachConfig, EdgeRule};
 use testbed::Bench;
@@ -51,11 +51,7 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
     for (label, text, dissertation) in ROWS {
         let (_, out) = run(text)?;
         let m = &out.metrics;
-        let stop = out
-            .error
-            .clone()
-            .or_else(|| m.fixed_point_stop.clone())
-            .unwrap_or_else(|| m.stops.last().cloned().unwrap_or_default());
+        let stop = stop_reason(&out);
         let mut cells = outcome_cells(label, m, stop);
         let t = m.translation;
         cells.push(format!(

@@ -102,6 +102,15 @@ pub(crate) fn outcome_cells(label: &str, m: &testbed::Metrics, stop: String) -> 
     ]
 }
 
+/// Why a fixed-point run stopped: its error, else the fixed-point stop, else the last stop.
+pub(crate) fn stop_reason(out: &testbed::experiment::Outcome) -> String {
+    let m = &out.metrics;
+    out.error
+        .clone()
+        .or_else(|| m.fixed_point_stop.clone())
+        .unwrap_or_else(|| m.stops.last().cloned().unwrap_or_default())
+}
+
 pub(crate) fn run(text: &str) -> Result<(RunLog, testbed::experiment::Outcome), CliError> {
     testbed::experiment::run_experiment(text).map_err(|e| CliError::internal(e.to_string()))
 }
@@ -113,11 +122,7 @@ pub fn manipulation(opts: &SuiteOptions) -> Result<Section, CliError> {
     for row in rows(opts.quick) {
         let (_, out) = run(&row.text)?;
         let m = &out.metrics;
-        let stop = out
-            .error
-            .clone()
-            .or_else(|| m.fixed_point_stop.clone())
-            .unwrap_or_else(|| m.stops.last().cloned().unwrap_or_default());
+        let stop = stop_reason(&out);
         let mut cells = outcome_cells(row.label, m, stop);
         cells.extend([
             format!("{} → {}", m.commands_before, m.commands_after),

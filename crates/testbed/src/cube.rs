@@ -23,7 +23,7 @@ use crate::bench::{Bench, ObjectKind};
 use crate::edge::{clipped_sensor_forces, EdgeCall, EdgeRule};
 use crate::error::{Result, TestbedError};
 use crate::log::ProcedureRecord;
-use crate::procedures::{fit_psi, flow_states, Loop, Paths, Sim};
+use crate::procedures::{fit_psi, flow_states, thinned_poses, Loop, Paths, Sim};
 
 fn perr(procedure: &str, e: impl std::fmt::Display) -> TestbedError {
     TestbedError::Procedure {
@@ -613,19 +613,12 @@ fn roll(
         .iter()
         .map(|s| (s[2].abs() - half).max(s[3].abs() - half).max(0.0))
         .fold(0.0, f64::max);
-    // Thin to ~path_step of fingertip motion.
-    let mut poses = Vec::new();
-    let mut last = hand.pose(sim, i, face, from)?;
-    for (k, s) in states.iter().enumerate() {
-        let g = hand.pose(sim, i, face, s)?;
-        let moved = (g.translation.vector - last.translation.vector).norm()
-            + g.rotation.angle_to(&last.rotation) * 2.0;
-        if moved < sim.options.path_step * 0.5 && k + 1 != states.len() {
-            continue;
-        }
-        poses.push(g);
-        last = g;
-    }
+    let poses: Vec<Isometry3<f64>> = thinned_poses(&states, sim.options.path_step, |s| {
+        hand.pose(sim, i, face, s)
+    })?
+    .into_iter()
+    .map(|(_, g)| g)
+    .collect();
     let path = path_through(sim, hand, i, &poses, pruned)?;
     let mut paths: Paths = vec![None; sim.arms.len()];
     paths[i] = Some(path);

@@ -1037,15 +1037,11 @@ impl Sim {
         let arm = self.arms.arm(i)?;
         let mut q_prev = arm.joints();
         let mut path = vec![q_prev];
-        // Thin the dense samples to ~path_step of fingertip motion.
-        let mut last = self.pose_from_alpha(i, &from)?;
-        for (k, s) in states.iter().enumerate() {
-            let g = self.pose_from_alpha(i, s)?;
-            let moved = (g.translation.vector - last.translation.vector).norm()
-                + g.rotation.angle_to(&last.rotation) * 2.0;
-            if moved < self.options.path_step * 0.5 && k + 1 != states.len() {
-                continue;
-            }
+        let poses = thinned_poses(&states, self.options.path_step, |s| {
+            self.pose_from_alpha(i, s)
+        })?;
+        for (k, g) in poses {
+            let s = &states[k];
             let arm = self.arms.arm(i)?;
             let q = ik_near(arm, i, &g, &q_prev).map_err(|e| {
                 let local = arm.station().inverse() * g;
@@ -1062,7 +1058,6 @@ impl Sim {
             })?;
             path.push(q);
             q_prev = q;
-            last = g;
         }
         let mut paths: Paths = vec![None; self.arms.len()];
         paths[i] = Some(path);
@@ -1370,6 +1365,33 @@ pub(crate) fn ik_near(
             arm: i,
             message: "no IK solution within the joint limits".into(),
         })
+}
+
+/// Fingertip poses along dense contact states, thinned to about `path_step` of fingertip motion
+/// (translation plus twice the turn): the first state's pose is the reference, each kept sample
+/// is at least half a `path_step` from the last kept one, and the last state is always kept.
+/// Returns (index into `states`, pose) for each kept sample.
+pub(crate) fn thinned_poses(
+    states: &[[f64; 5]],
+    path_step: f64,
+    pose: impl Fn(&[f64; 5]) -> Result<Isometry3<f64>>,
+) -> Result<Vec<(usize, Isometry3<f64>)>> {
+    let Some(first) = states.first() else {
+        return Ok(Vec::new());
+    };
+    let mut last = pose(first)?;
+    let mut kept = Vec::new();
+    for (k, s) in states.iter().enumerate() {
+        let g = pose(s)?;
+        let moved = (g.translation.vector - last.translation.vector).norm()
+            + g.rotation.angle_to(&last.rotation) * 2.0;
+        if moved < path_step * 0.5 && k + 1 != states.len() {
+            continue;
+        }
+        kept.push((k, g));
+        last = g;
+    }
+    Ok(kept)
 }
 
 /// ψ whose relative orientation (the pair's relative pose at (u_f, v_f, u_o, v_o, ψ)) is nearest

@@ -29,7 +29,7 @@ use crate::bench::{Bench, ObjectKind, StandSpec};
 use crate::compliance::{cap_height, shared_fraction, shared_volume_flat, shared_volume_spheres};
 use crate::error::{Result, TestbedError};
 use crate::log::ProcedureRecord;
-use crate::procedures::{ik_near, rk4, Paths, ProcedureOptions, Sim};
+use crate::procedures::{ik_near, rk4, thinned_poses, Paths, ProcedureOptions, Sim};
 
 fn perr(procedure: &str, e: impl std::fmt::Display) -> TestbedError {
     TestbedError::Procedure {
@@ -497,19 +497,12 @@ fn joint_path(
     let arm = sim.arms.arm(finger).map_err(|e| e.to_string())?;
     let mut q_prev = arm.joints();
     let mut path = vec![q_prev];
-    let Some(first) = states.first() else {
-        return Ok(path);
-    };
-    let mut last = sim
-        .pose_from_alpha(finger, first)
-        .map_err(|e| e.to_string())?;
-    for (k, s) in states.iter().enumerate() {
-        let g = sim.pose_from_alpha(finger, s).map_err(|e| e.to_string())?;
-        let moved = (g.translation.vector - last.translation.vector).norm()
-            + g.rotation.angle_to(&last.rotation) * 2.0;
-        if moved < sim.options.path_step * 0.5 && k + 1 != states.len() {
-            continue;
-        }
+    let poses = thinned_poses(states, sim.options.path_step, |s| {
+        sim.pose_from_alpha(finger, s)
+    })
+    .map_err(|e| e.to_string())?;
+    for (k, g) in poses {
+        let s = &states[k];
         let q = ik_near(arm, finger, &g, &q_prev).map_err(|e| {
             let local = arm.station().inverse() * g;
             format!(
@@ -538,7 +531,6 @@ fn joint_path(
         }
         path.push(q);
         q_prev = q;
-        last = g;
     }
     Ok(path)
 }

@@ -403,21 +403,13 @@ pub fn reconfigure_cube_finger(
     goal: CubeGoal,
     lp: Loop,
 ) -> Result<CubeReconfig> {
-    let mut cur = hand.contact(sim, i, &[0.0; 5])?;
-    if lp == Loop::Closed {
-        if let Some([cu, cv]) = sim.sensors.locate(&sim.readings[i]) {
-            let f = hand.finger(i)?;
-            let (uu, vv) = (cu / hand.r_f, cv / hand.r_f);
-            let e_ours = Vector3::new(uu.cos() * vv.cos(), uu.cos() * vv.sin(), uu.sin());
-            let e_model = f.r_c * e_ours;
-            if let Ok((u_f, v_f)) = (Surface::Sphere { r: hand.r_f })
-                .inverse(&(e_model * hand.r_f), (cur.state[0], cur.state[1]))
-            {
-                cur.state[0] = u_f;
-                cur.state[1] = v_f;
-            }
-        }
-    }
+    // The state comes from the kinematics on the believed cube, in both loops. The closed loop
+    // used to take (u_f, v_f) from the force centroid: that contradicts the finger's pose, the
+    // plan's first point jumps and the cube slips back (33° of 45° commanded, then no IK at
+    // point 0); and after a 15° step the contact sits ≈0.4 in along v from the fingertip's
+    // middle, past the sensor grid (±2s = 0.375 in), where the centroid only reads the grid's
+    // edge (decision 0771).
+    let cur = hand.contact(sim, i, &[0.0; 5])?;
     let home = match goal {
         CubeGoal::Home => hand.home(sim, i, cur.face)?,
         CubeGoal::Recentre => {

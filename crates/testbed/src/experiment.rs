@@ -28,7 +28,7 @@ use crate::bench::Bench;
 use crate::error::{Result, TestbedError};
 use crate::log::RunLog;
 use crate::metrics::{metrics, Metrics};
-use crate::procedures::{Loop, Motion, ProcedureOptions, Sim};
+use crate::procedures::{AdjustSettings, Loop, Motion, ProcedureOptions, Sim};
 
 /// One procedure of an experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -342,4 +342,59 @@ impl Experiment {
 /// Read and run an experiment file's text (the library entry point the report uses).
 pub fn run_experiment(text: &str) -> Result<(RunLog, Outcome)> {
     Experiment::from_toml_str(text)?.run(|_, _, _| {})
+}
+
+/// One run of a grasp-force sweep ([`grasp_force_sweep`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepPoint {
+    /// `None`: the dissertation's undamped fuzzy loop (`reversal_gain` 1) with no target;
+    /// `Some(f)`: the damped loop with `grasp_force = f` lbf (f = 0: no target).
+    pub grasp_force: Option<f64>,
+    /// Each finger's normal force at the end of the lift, lbf (empty without a lift).
+    pub lift_forces: Vec<f64>,
+    /// Largest normal force on any finger over the run, lbf.
+    pub peak_force: f64,
+    /// What the run reached.
+    pub outcome: Outcome,
+}
+
+/// The experiment once with the dissertation's undamped loop and once per grasp-force target
+/// with the damped loop (decisions 0660, 0770): how far it gets against the squeeze.
+pub fn grasp_force_sweep(exp: &Experiment, forces: &[f64]) -> Result<Vec<SweepPoint>> {
+    let mut settings = vec![None];
+    settings.extend(forces.iter().map(|&f| Some(f)));
+    let mut out = Vec::with_capacity(settings.len());
+    for setting in settings {
+        let mut e = exp.clone();
+        match setting {
+            None => {
+                e.options.adjust.reversal_gain = 1.0;
+                e.options.adjust.grasp_force = 0.0;
+            }
+            Some(f) => {
+                e.options.adjust.reversal_gain = AdjustSettings::default().reversal_gain;
+                e.options.adjust.grasp_force = f;
+            }
+        }
+        let (log, outcome) = e.run(|_, _, _| {})?;
+        let lift_forces = log
+            .steps
+            .iter()
+            .rev()
+            .find(|s| s.phase == "lift")
+            .map(|s| s.contacts.iter().map(|c| c.normal_force).collect())
+            .unwrap_or_default();
+        let peak_force = log
+            .steps
+            .iter()
+            .flat_map(|s| s.contacts.iter().map(|c| c.normal_force))
+            .fold(0.0, f64::max);
+        out.push(SweepPoint {
+            grasp_force: setting,
+            lift_forces,
+            peak_force,
+            outcome,
+        });
+    }
+    Ok(out)
 }

@@ -23,7 +23,7 @@ use screw::manipulability;
 use serde::{Deserialize, Serialize};
 
 use crate::arms::Arms;
-use crate::bench::{Bench, ObjectKind};
+use crate::bench::{Bench, Compliance, ObjectKind};
 use crate::error::{Result, TestbedError};
 use crate::log::{ProcedureRecord, RunLog};
 use crate::safety::{check_lift, check_paths, first_violation, CapsuleRadii};
@@ -141,6 +141,15 @@ pub struct AdjustSettings {
     /// not limited). All fingers move together; at 45° about (−1, 1, 1) the plain loop backed
     /// fingers 1 and 4 off by 0.18 and 0.19 in in one round and the ball fell (decision 0660).
     pub slip_max_step: f64,
+    /// Grasp-force target per finger, lbf (0: none, the dissertation's loop alone). The fuzzy
+    /// loop stops at first firm contact (the controller's zero crossing, ≈0.6 lbf on the cube),
+    /// whatever the object weighs; §6.4.2 proposes the object's weight and friction as inputs.
+    /// With a target, once the loop has settled each finger presses on along its x by the depth
+    /// its fingertip's own compliance needs for this force ([`squeeze_depth`]), and in the slip
+    /// check a finger that still reads contact is not backed off, while one that was pressed
+    /// back into contact is squeezed again (decision 0770). Holding against gravity needs at
+    /// least W / (n μ) per finger ([`Sim::holding_force`]).
+    pub grasp_force: f64,
 }
 
 impl Default for AdjustSettings {
@@ -150,6 +159,7 @@ impl Default for AdjustSettings {
             max_iterations: 40,
             reversal_gain: 0.5,
             slip_max_step: 0.05,
+            grasp_force: 0.0,
         }
     }
 }
@@ -261,6 +271,13 @@ impl Sim {
         for f in &mut start.fingers {
             f.tip = [23.0, -5.5, 9.4];
             f.tip_rotation = [0.0; 3];
+        }
+        let force = options.adjust.grasp_force;
+        if !(force.is_finite() && force >= 0.0) {
+            return Err(perr(
+                "options",
+                format!("adjust.grasp_force = {force}: expected a force ≥ 0 lbf (0: no target)"),
+            ));
         }
         let arms = Arms::new(&start)?;
         let world = World::new(bench)?;
@@ -478,6 +495,8 @@ impl Sim {
         let mut gain = vec![1.0f64; n];
         let mut last_sign = vec![0.0f64; n];
         let reversal = self.options.adjust.reversal_gain.clamp(0.0, 1.0);
+        let squeeze = self.options.adjust.grasp_force;
+        let mut pressed = vec![false; n];
         let mut scratch = self.controller.scratch();
         let (mut before, mut after) = (0, 0);
         for _ in 0..self.options.adjust.max_iterations {
@@ -506,8 +525,12 @@ impl Sim {
                 let mut dx = raw * gain[i];
                 if phase == "check slip" {
                     let m = self.options.adjust.slip_max_step.abs();
-                    dx = dx.clamp(-m, m);
+                    // With a grasp-force target a finger that reads contact is squeezing on
+                    // purpose: it is not backed off (decision 0770).
+                    let back = if squeeze > 0.0 { 0.0 } else { -m };
+                    dx = dx.clamp(back, m);
                 }
+                pressed[i] |= dx > 0.0;
                 let to = g * Isometry3::translation(dx, 0.0, 0.0);
                 paths[i] = Some(self.line_path(i, &to)?);
                 rounds[i] += 1;
@@ -525,7 +548,46 @@ impl Sim {
             before += b;
             after += a;
         }
+        if squeeze > 0.0 && !self.world.dropped() {
+            let (b, a) = self.squeeze(phase, &pressed)?;
+            before += b;
+            after += a;
+        }
         Ok((before, after, rounds))
+    }
+
+    /// The grasp-force target's press (decision 0770): every finger in `which` moves on along
+    /// its x-axis by [`squeeze_depth`] of [`AdjustSettings::grasp_force`] for its fingertip's
+    /// compliance; all move together. Returns (commands before, after).
+    pub fn squeeze(&mut self, phase: &str, which: &[bool]) -> Result<(usize, usize)> {
+        let target = self.options.adjust.grasp_force;
+        let n = self.arms.len();
+        let mut paths: Paths = vec![None; n];
+        for i in 0..n {
+            if !which.get(i).copied().unwrap_or(false) {
+                continue;
+            }
+            let law = self.bench.fingers[i].compliance;
+            let d = squeeze_depth(target, &law).map_err(|e| perr(phase, e))?;
+            let g = self.arms.arm(i)?.believed_fingertip();
+            paths[i] = Some(self.line_path(i, &(g * Isometry3::translation(d, 0.0, 0.0)))?);
+            self.log.events.push(format!(
+                "{phase}: finger {} squeezes {target:.3} lbf: {d:.4} in further",
+                i + 1
+            ));
+        }
+        if paths.iter().all(Option::is_none) {
+            return Ok((0, 0));
+        }
+        equalise(&mut paths);
+        self.execute(&format!("{phase} squeeze"), &paths)
+    }
+
+    /// The least normal force per finger that holds the object against gravity by friction
+    /// alone with all fingers pushing horizontally: W / (n μ), lbf (Coulomb, [MLS94] §5.2).
+    pub fn holding_force(&self) -> f64 {
+        let n = self.arms.len().max(1) as f64;
+        self.bench.object.weight() / (n * self.bench.object.mu)
     }
 
     /// Run the fuzzy adjustment (`fuzzy::slip::adjust_grasp`) on finger `i` alone (the others
@@ -1494,4 +1556,25 @@ pub(crate) fn equalise(paths: &mut Paths) {
                 .collect();
         }
     }
+}
+
+/// Depth a fingertip of normal law N = k δ^e (bench `Compliance`) needs for force `n`:
+/// δ = (n / k)^{1/e}. Pressed on from first contact this gives at least `n` on a rigid object
+/// (for e ≥ 1 the law only stiffens with depth); on a compliant object in series the force is
+/// lower. Errors on a non-positive or non-finite force or law.
+pub fn squeeze_depth(n: f64, law: &Compliance) -> std::result::Result<f64, String> {
+    if !(n.is_finite() && n > 0.0) {
+        return Err(format!("grasp_force {n} lbf: expected a positive force"));
+    }
+    if !(law.stiffness.is_finite()
+        && law.stiffness > 0.0
+        && law.exponent.is_finite()
+        && law.exponent > 0.0)
+    {
+        return Err(format!(
+            "fingertip compliance k = {}, n = {}: expected both positive",
+            law.stiffness, law.exponent
+        ));
+    }
+    Ok((n / law.stiffness).powf(1.0 / law.exponent))
 }

@@ -194,3 +194,91 @@ fn closed_loop_step_under_zero_offsets_uses_the_sensors_and_keeps_the_ball() {
         assert!(n < 0.5, "{last:?}");
     }
 }
+
+#[test]
+fn squeeze_depth_inverts_the_fingertip_law_and_refuses_bad_input() {
+    use testbed::bench::Compliance;
+    use testbed::procedures::squeeze_depth;
+    let linear = Compliance {
+        stiffness: 8.0,
+        exponent: 1.0,
+    };
+    assert!((squeeze_depth(1.0, &linear).unwrap() - 0.125).abs() < 1e-15);
+    let hertz = Compliance {
+        stiffness: 8.0,
+        exponent: 1.5,
+    };
+    let d = squeeze_depth(2.0, &hertz).unwrap();
+    assert!((8.0 * d.powf(1.5) - 2.0).abs() < 1e-12);
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = squeeze_depth(bad, &linear).unwrap_err();
+        assert!(e.contains("grasp_force"), "{e}");
+    }
+    let soft = Compliance {
+        stiffness: 0.0,
+        exponent: 1.0,
+    };
+    assert!(squeeze_depth(1.0, &soft)
+        .unwrap_err()
+        .contains("compliance"));
+    // A negative target is refused before any motion, naming the option.
+    let mut opts = ProcedureOptions::default();
+    opts.adjust.grasp_force = -0.5;
+    let e = Sim::new(&Bench::cube(), opts).err().unwrap().to_string();
+    assert!(e.contains("grasp_force") && e.contains("≥ 0"), "{e}");
+}
+
+/// Decision 0770: a grasp-force target squeezes each finger by its own compliance's depth after
+/// the fuzzy loop, and the slip check then backs no finger off.
+#[test]
+fn grasp_force_target_squeezes_and_the_slip_check_keeps_it() {
+    let forces = |sim: &Sim| -> Vec<f64> {
+        sim.world
+            .contacts()
+            .iter()
+            .map(|c| c.normal_force)
+            .collect()
+    };
+    let plain = {
+        let mut sim = Sim::new(&Bench::cube(), ProcedureOptions::default()).unwrap();
+        sim.acquire().unwrap();
+        forces(&sim)
+    };
+    let mut opts = ProcedureOptions::default();
+    opts.adjust.grasp_force = 1.0;
+    let mut sim = Sim::new(&Bench::cube(), opts).unwrap();
+    let rec = sim.acquire().unwrap();
+    assert!(rec.stop.starts_with("lifted"), "{}", rec.stop);
+    let squeezed = forces(&sim);
+    for (i, (p, s)) in plain.iter().zip(&squeezed).enumerate() {
+        // 1 lbf more at 8 lbf/in in series with the rigid cube (the lift moves it a little).
+        assert!(s - p > 0.7, "finger {}: {p:.3} → {s:.3} lbf", i + 1);
+    }
+    assert!(sim.holding_force() > 0.4 && sim.holding_force() < 0.5);
+    let tips: Vec<_> = (0..4)
+        .map(|i| {
+            sim.arms
+                .arm(i)
+                .unwrap()
+                .believed_fingertip()
+                .translation
+                .vector
+        })
+        .collect();
+    sim.check_slip().unwrap();
+    for i in 0..4 {
+        let now = sim
+            .arms
+            .arm(i)
+            .unwrap()
+            .believed_fingertip()
+            .translation
+            .vector;
+        assert!(
+            (now - tips[i]).norm() < 1e-9,
+            "finger {} moved in the slip check",
+            i + 1
+        );
+    }
+    assert!(!sim.world.dropped());
+}

@@ -4,11 +4,13 @@
 
 use crate::cmd::run::SuiteOptions;
 use crate::error::CliError;
-use crate::report::{Section, Table};
+use crate::figure::{self, Plot, Series};
+use crate::report::{Figure, Section, Table};
 use crate::suite::testbed::{header, outcome_cells, run, stop_reason};
 use serde_json::json;
 use testbed::edge::{edge_rates, ApproachConfig, EdgeRule};
-use testbed::Bench;
+use testbed::experiment::grasp_force_sweep;
+use testbed::{Bench, Experiment};
 
 /// Table 6.2's trials: the file and the dissertation's result.
 const ROWS: [(&str, &str, &str); 6] = [
@@ -44,6 +46,22 @@ const ROWS: [(&str, &str, &str); 6] = [
     ),
 ];
 
+/// Reconfigurable rotation of the cube about z (issue #9 item 5; full run only, ≈30 s each).
+const RECONFIG: [(&str, &str); 2] = [
+    (
+        "reconfigurable z rotation, open loop",
+        include_str!("../../../../examples/cube-reconfig-z-90.toml"),
+    ),
+    (
+        "reconfigurable z rotation, closed loop",
+        include_str!("../../../../examples/cube-reconfig-z-90-closed.toml"),
+    ),
+];
+
+/// The face-grasp rotation rows of Table 6.2 (the two the dissertation gives angles for) swept
+/// over the grasp-force target (decision 0770).
+const SWEEP_ROWS: [usize; 2] = [1, 3];
+
 /// Table 6.2 beside the dissertation, and the edge rule's false-positive / false-negative rates.
 pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
     let mut rows = Vec::new();
@@ -64,6 +82,90 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
             json!({ "experiment": out.name, "label": label, "metrics": m, "error": out.error }),
         );
     }
+    if !opts.quick {
+        for (label, text) in RECONFIG {
+            let (_, out) = run(text)?;
+            let m = &out.metrics;
+            let mut cells = outcome_cells(label, m, stop_reason(&out));
+            let t = m.translation;
+            cells.push(format!(
+                "{:.2} in",
+                (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()
+            ));
+            cells.push("never reconfigured on a cube".into());
+            rows.push(cells);
+            results.push(
+                json!({ "experiment": out.name, "label": label, "metrics": m, "error": out.error }),
+            );
+        }
+    }
+    // Reached rotation against the grasp-force target, with the undamped loop beside it.
+    let forces: &[f64] = if opts.quick {
+        &[0.0, 1.0, 2.0]
+    } else {
+        &[0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0]
+    };
+    let mut series = Vec::new();
+    let mut sweep = Vec::new();
+    let mut undamped = Vec::new();
+    for (colour, &k) in SWEEP_ROWS.iter().enumerate() {
+        let (label, text, dissertation) = ROWS[k];
+        let exp = Experiment::from_toml_str(text).map_err(|e| CliError::internal(e.to_string()))?;
+        let points =
+            grasp_force_sweep(&exp, forces).map_err(|e| CliError::internal(e.to_string()))?;
+        let mut line = Vec::new();
+        let mut dropped = Vec::new();
+        for p in &points {
+            let m = &p.outcome.metrics;
+            match p.grasp_force {
+                None => undamped.push(format!(
+                    "row {label}: {:.1}°{} at {:.1} lbf per finger after the lift",
+                    m.achieved_rotation_deg,
+                    if m.dropped { ", dropped" } else { "" },
+                    p.lift_forces.iter().sum::<f64>() / p.lift_forces.len().max(1) as f64
+                )),
+                Some(f) => {
+                    line.push((f, m.achieved_rotation_deg));
+                    if m.dropped {
+                        dropped.push((f, m.achieved_rotation_deg));
+                    }
+                }
+            }
+            sweep.push(json!({
+                "row": label, "grasp_force_lbf": p.grasp_force, "lift_forces_lbf": p.lift_forces,
+                "peak_force_lbf": p.peak_force, "achieved_rotation_deg": m.achieved_rotation_deg,
+                "commanded_rotation_deg": m.commanded_rotation_deg, "dropped": m.dropped,
+            }));
+        }
+        series.push(Series::line(
+            format!("row {label} (dissertation {dissertation})"),
+            line,
+            colour,
+        ));
+        if !dropped.is_empty() {
+            series.push(Series::points(
+                format!("row {} dropped", label.split(':').next().unwrap_or(label)),
+                dropped,
+                colour,
+            ));
+        }
+    }
+    let figures = vec![Figure {
+        file: "cube-grasp-force.svg".into(),
+        svg: figure::render(&Plot {
+            title: "Table 6.2's rotations against the grasp-force target".into(),
+            x_label: "grasp-force target per finger (lbf)".into(),
+            y_label: "cube rotation reached (deg)".into(),
+            series,
+            equal_aspect: false,
+        })?,
+        caption: "Rotation reached by Table 6.2's rotation rows (90° asked) against the \
+                  grasp-force target (decision 0770: after the damped fuzzy loop each finger \
+                  presses on by its fingertip's compliance depth for the target); dots: runs that \
+                  dropped the cube. The least force that holds the cube by friction is \
+                  W/(nμ) = 0.46 lbf per finger."
+            .into(),
+    }];
     let approaches = if opts.quick { 10 } else { 100 };
     let rule = EdgeRule::default();
     let mut rates = Vec::new();
@@ -97,15 +199,27 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
             "The balsa cube (face distance 2.875 in, appendix C.1) on its table, PCwF; \"rigid\" \
              fingers are 2.25-inch racquet balls at 200 lbf/in, compliant ones the sensing \
              fingertips; edge grasps turn the cube 45° about z first (§6.3.1). Each trial asks \
-             for 1.5 in or 90° to find the limit. The fuzzy loop is the dissertation's, undamped: \
-             with the step halving the ball's closed loop uses (decision 0660) it settles at \
-             ≈0.6 lbf per finger on the rigid cube, the face rotations drop it (69.5°, 36.5°) and \
-             the edge grasps do not lift it; undamped it squeezes ≈4 lbf."
+             for 1.5 in or 90° to find the limit. Every cube file sets a grasp-force target of \
+             2 lbf per finger (≈4 × the holding force; decision 0770): the fuzzy loop alone stops \
+             at first firm contact, and how far a rotation gets depends on the squeeze (figure)."
+                .into(),
+            format!(
+                "The dissertation's undamped loop ends its acquisition in a limit cycle that \
+                 squeezes much harder: {}. The dissertation's 46° (row 4) lies where our target is \
+                 0.5–0.75 lbf.",
+                undamped.join("; ")
+            ),
+            "Reconfigurable rotation about z (the dissertation never reconfigured on a cube; \
+             full run only): 15° fixed-point steps, each finger then rolled back to its point \
+             on its face by a Lie-bracket plan (SUPCI on the sphere-on-plane fields, Eq 5.2), \
+             opposing pairs staggered 1.75 in in height; the closed loop adds the fuzzy slip \
+             check after each step and the edge rule before a face switch (decision 0771)."
                 .into(),
             "Differences: our fingertips are placed exactly and move in step, so the cube is not \
-             pushed out of the grasp as the physical one was; the limits are joint limits or the \
-             target instead of the dissertation's 49° and 46°, and the edge grasp with rigid \
-             fingers, which the dissertation could not acquire, is held."
+             pushed out of the grasp as the physical one was. With the 2 lbf target the rigid \
+             face grasp (row 2) still drops the cube short of 90° (the 200 lbf/in fingers turn \
+             small tracking errors into large internal forces), the compliant one (row 4) holds \
+             it, and the rigid edge grasp, which the dissertation could not acquire, is held."
                 .into(),
             format!(
                 "Edge detection (§6.3.2): fingertip 3 approaches the top edge of the +x face from \
@@ -118,11 +232,11 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
                 rate_text.join("; ")
             ),
         ],
-        figures: vec![],
+        figures,
         table: Some(Table {
             header: header(&["translation", "dissertation"]),
             rows,
         }),
-        results: json!({ "experiments": results, "edge_rates": rates }),
+        results: json!({ "experiments": results, "edge_rates": rates, "grasp_force_sweep": sweep }),
     })
 }

@@ -66,11 +66,18 @@ const SWEEP_ROWS: [usize; 2] = [1, 3];
 pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
     let mut rows = Vec::new();
     let mut results = Vec::new();
-    for (label, text, dissertation) in ROWS {
+    let reconfig = RECONFIG
+        .iter()
+        .map(|(l, t)| (*l, *t, "never reconfigured on a cube"));
+    let all: Vec<(&str, &str, &str)> = if opts.quick {
+        ROWS.to_vec()
+    } else {
+        ROWS.iter().copied().chain(reconfig).collect()
+    };
+    for (label, text, dissertation) in all {
         let (_, out) = run(text)?;
         let m = &out.metrics;
-        let stop = stop_reason(&out);
-        let mut cells = outcome_cells(label, m, stop);
+        let mut cells = outcome_cells(label, m, stop_reason(&out));
         let t = m.translation;
         cells.push(format!(
             "{:.2} in",
@@ -81,23 +88,6 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
         results.push(
             json!({ "experiment": out.name, "label": label, "metrics": m, "error": out.error }),
         );
-    }
-    if !opts.quick {
-        for (label, text) in RECONFIG {
-            let (_, out) = run(text)?;
-            let m = &out.metrics;
-            let mut cells = outcome_cells(label, m, stop_reason(&out));
-            let t = m.translation;
-            cells.push(format!(
-                "{:.2} in",
-                (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()
-            ));
-            cells.push("never reconfigured on a cube".into());
-            rows.push(cells);
-            results.push(
-                json!({ "experiment": out.name, "label": label, "metrics": m, "error": out.error }),
-            );
-        }
     }
     // Reached rotation against the grasp-force target, with the undamped loop beside it.
     let forces: &[f64] = if opts.quick {

@@ -153,6 +153,17 @@ pub fn render(plot: &Plot) -> Result<String, CliError> {
     Ok(svg)
 }
 
+/// An axis tick label: the value to at most six decimals with trailing zeros dropped, and
+/// never "-0" (plotters' default prints a tick at −1e-17 as "-0.0").
+pub fn tick(v: &f64) -> String {
+    let t = format!("{v:.6}");
+    let t = t.trim_end_matches('0').trim_end_matches('.');
+    match t {
+        "-0" | "" => "0".into(),
+        t => t.into(),
+    }
+}
+
 fn draw_err(title: &str, e: &dyn std::fmt::Display) -> CliError {
     CliError::internal(format!("drawing plot '{title}': {e}"))
 }
@@ -178,6 +189,8 @@ fn draw_plot<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc(&plot.x_label)
         .y_desc(&plot.y_label)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .light_line_style(WHITE.mix(0.0))
         .draw()
         .map_err(|e| err(&e))?;
@@ -364,6 +377,8 @@ fn draw_heatmap<DB: DrawingBackend>(
         .disable_mesh()
         .x_desc(&m.x_label)
         .y_desc(&m.y_label)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .draw()
         .map_err(|e| err(&e))?;
     chart.draw_series(cells).map_err(|e| err(&e))?;
@@ -392,6 +407,7 @@ fn draw_heatmap<DB: DrawingBackend>(
     bar.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
+        .y_label_formatter(&tick)
         .y_label_style(("sans-serif", 12))
         .draw()
         .map_err(|e| err(&e))?;

@@ -526,3 +526,31 @@ fn manip_run_quick_writes_a_valid_report() {
         "the page and results.json list different figures"
     );
 }
+
+#[test]
+fn tick_labels_drop_trailing_zeros_and_never_print_minus_zero() {
+    assert_eq!(figure::tick(&-1e-17), "0");
+    assert_eq!(figure::tick(&0.0), "0");
+    assert_eq!(figure::tick(&-0.0), "0");
+    assert_eq!(figure::tick(&100.0), "100");
+    assert_eq!(figure::tick(&0.30000000000000004), "0.3");
+    assert_eq!(figure::tick(&-0.25), "-0.25");
+    assert_eq!(figure::tick(&1.5e-4), "0.00015");
+    // A plot whose axis crosses zero through rounding: no "-0" tick anywhere in the SVG.
+    let svg = render(&Plot {
+        title: "zero".into(),
+        x_label: "x".into(),
+        y_label: "y".into(),
+        series: vec![Series::line(
+            "l",
+            vec![(-1.0, -0.3), (-1e-17, 0.1), (1.0, 0.3)],
+            0,
+        )],
+        equal_aspect: false,
+    })
+    .unwrap();
+    assert!(
+        !svg.contains(">-0<") && !svg.contains(">-0.0<"),
+        "a -0 tick label"
+    );
+}

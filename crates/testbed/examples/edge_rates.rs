@@ -1,49 +1,74 @@
-//! Edge detection rates (§6.3.2, Fig 6.18) over noisy simulated approaches of fingertip 3 up the
-//! cube's +x face to its top edge: `cargo run --release -p testbed --example edge_rates -- [N]`.
-//! Prints one JSON line per noise level.
+//! Edge detection rates (§6.3.2, Fig 6.18) over noisy simulated approaches of fingertip 3 along
+//! the cube's +x face (face 2) towards each of its four edges:
+//! `cargo run --release -p testbed --example edge_rates -- [N] [top,bottom,left,right]`.
+//! The approaches towards one edge are simulated once and rated at σ = 0.005, 0.05, 0.2 and
+//! 0.5 V. Prints one JSON line per edge and noise level for the general rule (`SideRule`), and
+//! for the top edge also the top-only rule (`EdgeRule`).
 
-use testbed::edge::{edge_rates, ApproachConfig, EdgeRule};
-use testbed::Bench;
+use testbed::edge::{
+    approach_traces, edge_rates_from, mean_min_max, side_rates_from, ApproachConfig, EdgeRule,
+    EdgeSide, SideRule,
+};
+use testbed::{Bench, SensorModel};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let n: usize = std::env::args()
-        .nth(1)
-        .map(|s| s.parse())
-        .transpose()?
-        .unwrap_or(200);
-    let bench = Bench::cube();
-    let rule = EdgeRule::default();
-    for noise in [0.005, 0.05, 0.2, 0.5] {
-        let r = edge_rates(
-            &bench,
-            rule,
-            ApproachConfig {
-                approaches: n,
-                noise,
-                ..ApproachConfig::default()
-            },
-        )?;
-        let mean = r.detect_distance.iter().sum::<f64>() / r.detect_distance.len().max(1) as f64;
-        let min = r
-            .detect_distance
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
-        let max = r
-            .detect_distance
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        println!(
-            "{}",
-            serde_json::json!({
-                "approaches": n, "noise_v": noise, "rule": rule,
-                "false_positives": r.false_positives, "false_negatives": r.false_negatives,
-                "fp_rate": r.fp_rate, "fn_rate": r.fn_rate,
-                "detect_distance_in": {"mean": mean, "min": min, "max": max},
-                "sample_fp": r.sample_fp, "sample_fn": r.sample_fn,
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(100);
+    let sides: Vec<EdgeSide> = match args.next() {
+        None => EdgeSide::ALL.to_vec(),
+        Some(list) => list
+            .split(',')
+            .map(|w| {
+                EdgeSide::ALL
+                    .into_iter()
+                    .find(|s| s.name() == w.trim())
+                    .ok_or_else(|| {
+                        format!("unknown edge {w:?}: expected top, bottom, left or right")
+                    })
             })
-        );
+            .collect::<Result<_, _>>()?,
+    };
+    let bench = Bench::cube();
+    let model = SensorModel::new(&bench.sensors)?;
+    let rule = SideRule::default();
+    let top_rule = EdgeRule::default();
+    let base = ApproachConfig {
+        approaches: n,
+        ..ApproachConfig::default()
+    };
+    for side in sides {
+        let traces = approach_traces(&bench, &base, side)?;
+        for noise in [0.005, 0.05, 0.2, 0.5] {
+            let config = ApproachConfig { noise, ..base };
+            let r = side_rates_from(&traces, &model, rule, config)?;
+            let d = mean_min_max(&r.detect_distance);
+            println!(
+                "{}",
+                serde_json::json!({
+                    "rule": "side", "edge": side.name(), "beyond_face": traces.first().map(|t| t.beyond),
+                    "approaches": n, "noise_v": noise, "side_rule": rule,
+                    "false_positives": r.false_positives, "false_negatives": r.false_negatives,
+                    "wrong_direction": r.wrong_direction, "detected": r.detected,
+                    "first_calls_top_bottom_left_right": r.first_calls,
+                    "detect_distance_in": d.map(|d| serde_json::json!({"mean": d[0], "min": d[1], "max": d[2]})),
+                    "sample_fp": r.sample_fp, "sample_fn": r.sample_fn,
+                })
+            );
+            if side == EdgeSide::Top {
+                let r = edge_rates_from(&traces, &model, top_rule, config)?;
+                let d = mean_min_max(&r.detect_distance);
+                println!(
+                    "{}",
+                    serde_json::json!({
+                        "rule": "top", "edge": "top", "approaches": n, "noise_v": noise,
+                        "edge_rule": top_rule,
+                        "false_positives": r.false_positives, "false_negatives": r.false_negatives,
+                        "detect_distance_in": d.map(|d| serde_json::json!({"mean": d[0], "min": d[1], "max": d[2]})),
+                        "sample_fp": r.sample_fp, "sample_fn": r.sample_fn,
+                    })
+                );
+            }
+        }
     }
     Ok(())
 }

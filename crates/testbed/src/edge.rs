@@ -1,6 +1,7 @@
 //! Edge detection on the cube from the six fingertip sensors (§6.3.2, Fig 6.18: near an edge
-//! the top sensors 1, 2 and 6 are not in contact), with the rule's false-positive and
-//! false-negative rates over simulated noisy approaches.
+//! the top sensors 1, 2 and 6 are not in contact), in any direction of the contact plane, with
+//! the rules' false-positive, false-negative and wrong-direction rates over simulated noisy
+//! approaches towards each edge of a face.
 //!
 //! Sensing near an edge: the world's contact is a patch disc on the fingertip
 //! ([`crate::world::FingerContact`]); on a cube the part of that disc lying beyond the face's
@@ -8,13 +9,33 @@
 //! force is spread (Hertzian, as in [`crate::sensors`]) over what is left. The electronics are
 //! the bench's ([`SensorModel::volts`]: gain, noise, saturation, 16-bit ADC, clip at 0).
 //!
-//! Rule (stated): with T = V₁ + V₂ + V₆ (the top sensors, u = +s) and S = ΣVᵢ, the contact is
-//! at an edge when S ≥ `min_total` and T / S < `top_fraction` on `persist` consecutive readings.
-
+//! Top-edge rule ([`EdgeRule`], stated): with T = V₁ + V₂ + V₆ (the top sensors, u = +s) and
+//! S = ΣVᵢ, the contact is at an edge when S ≥ `min_total` and T / S < `top_fraction` on
+//! `persist` consecutive readings.
+//!
+//! General rule ([`SideRule`], stated; decision 0760): the grid (SPEC.md, appendix C.9) has two
+//! rows, top T = V₁ + V₂ + V₆ (u = +s) and bottom B = V₃ + V₄ + V₅ (u = −s), and two side
+//! columns, L = V₂ + V₃ (v = −2s) and R = V₅ + V₆ (v = +2s); sensors 1 and 4 (v = 0) form the
+//! middle column. A side is *unloaded* in a reading when S ≥ `min_total` and its share of its
+//! pair is below `fraction` — T/S or B/S for the rows, L/(L + R) or R/(L + R) for the columns,
+//! the columns only when L + R ≥ `min_pair`. A side unloaded on `persist` (rows) or
+//! `column_persist` (columns) consecutive readings is an edge on that side; its chart direction
+//! (u, v) is turned into the neighbouring face by [`neighbour_face`] (the face to fold onto,
+//! `contact::cube::CubeNet::fold`). The direction ((B − T)/S, (L − R)/(L + R)), normalised, is
+//! also reported: a corner shows as a diagonal.
+//!
+//! Geometry limits (measured, `examples/edge_rates.rs`): the rows sit at u = ±s = ±3/16 in, the
+//! side columns at v = ±2s = ±3/8 in, at the rim of the contact patch (radius 0.29–0.46 in for
+//! depths 0.03–0.08 in). A side column therefore empties when the edge is ≈ 0.2 in away (the
+//! rows only at ≈ 0.06 in), but it carries only 0.3–0.7 V on a face, against ≈ 2.5 V on sensors
+//! 1 and 4: noise empties it too, hence the longer persistence and the `min_pair` floor; on
+//! light contacts (L + R < `min_pair`) a side edge is called only as the contact reaches it.
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
+
+use contact::cube::FACE_NORMALS;
 
 use crate::bench::Bench;
 use crate::error::{Result, TestbedError};
@@ -219,31 +240,332 @@ pub struct EdgeRates {
     pub sample_fn: (usize, usize),
 }
 
-fn gauss(rng: &mut StdRng) -> f64 {
-    let u1: f64 = rng.gen::<f64>().max(1e-300);
-    let u2: f64 = rng.gen::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+/// A side of the six-sensor grid in the fingertip's contact chart (§5.2, SPEC.md's offsets:
+/// u along the fingertip frame's z, v along its y). An edge "on a side" is an edge of the face
+/// lying that way from the contact: the sensors on that side lose contact first (Fig 6.18).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EdgeSide {
+    /// +u: the top row, sensors 1, 2, 6 (u = +s).
+    Top,
+    /// −u: the bottom row, sensors 3, 4, 5 (u = −s).
+    Bottom,
+    /// −v: the column of sensors 2, 3 (v = −2s).
+    Left,
+    /// +v: the column of sensors 5, 6 (v = +2s).
+    Right,
 }
 
-/// Run `config.approaches` noisy approaches of fingertip 3 (station 3 faces the cube's +x face,
-/// face 2 of [`contact::cube`]) up its face towards the top edge, at a random depth (0.03–0.08
-/// in), lateral offset (±1 in), start (0.6–1.5 in below the edge) and roll about the finger's
-/// axis (±5°), the cube resting (held) on its table; read the clipped sensors with noise σ at
-/// every step and apply the rule. An approach ends when the contact is lost past the edge.
-pub fn edge_rates(bench: &Bench, rule: EdgeRule, config: ApproachConfig) -> Result<EdgeRates> {
+impl EdgeSide {
+    /// The four sides.
+    pub const ALL: [EdgeSide; 4] = [
+        EdgeSide::Top,
+        EdgeSide::Bottom,
+        EdgeSide::Left,
+        EdgeSide::Right,
+    ];
+
+    /// The sensors on this side (0-based indices into a reading).
+    pub fn sensors(self) -> &'static [usize] {
+        match self {
+            EdgeSide::Top => &TOP_SENSORS,
+            EdgeSide::Bottom => &[2, 3, 4],
+            EdgeSide::Left => &[1, 2],
+            EdgeSide::Right => &[4, 5],
+        }
+    }
+
+    /// The opposite side.
+    pub fn opposite(self) -> Self {
+        match self {
+            EdgeSide::Top => EdgeSide::Bottom,
+            EdgeSide::Bottom => EdgeSide::Top,
+            EdgeSide::Left => EdgeSide::Right,
+            EdgeSide::Right => EdgeSide::Left,
+        }
+    }
+
+    /// Unit direction (u, v) of this side in the contact chart.
+    pub fn chart_direction(self) -> [f64; 2] {
+        match self {
+            EdgeSide::Top => [1.0, 0.0],
+            EdgeSide::Bottom => [-1.0, 0.0],
+            EdgeSide::Left => [0.0, -1.0],
+            EdgeSide::Right => [0.0, 1.0],
+        }
+    }
+
+    /// Lower-case name ("top", "bottom", "left", "right").
+    pub fn name(self) -> &'static str {
+        match self {
+            EdgeSide::Top => "top",
+            EdgeSide::Bottom => "bottom",
+            EdgeSide::Left => "left",
+            EdgeSide::Right => "right",
+        }
+    }
+}
+
+/// The general edge rule (any side of the grid): the stated rule of [`EdgeRule`] applied to
+/// both rows and both columns, each side's load compared with the side opposite it.
+///
+/// With the readings V₁…V₆ (V), S = ΣVᵢ, rows T = V₁ + V₂ + V₆ and B = V₃ + V₄ + V₅
+/// (T + B = S), columns L = V₂ + V₃ and R = V₅ + V₆, the shares are T/S, B/S and — only when
+/// L + R ≥ `min_pair` — L/(L + R), R/(L + R). With S ≥ `min_total`, a side whose share is
+/// below `fraction` is unloaded ([`SideRule::classify`] names the one with the smallest); a side unloaded on `persist` (rows) or
+/// `column_persist` (columns) consecutive readings makes the call ([`SideDetector`]). For the
+/// top side the test is [`EdgeRule::classify`]'s with `top_fraction = fraction`. The defaults
+/// (0.25, 0.5 V, 1.0 V, 3, 4) were chosen on approaches with seed 77 (the rates are reported
+/// with seed 618); the persistences are in readings (0.02 in of travel each in the approaches).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SideRule {
+    /// A side is unloaded when its share of its pair is below this.
+    pub fraction: f64,
+    /// No call below this total reading (V).
+    pub min_total: f64,
+    /// The columns are compared only when they carry at least this much together (V): on a
+    /// small patch the side columns (v = ±2s) lie at its rim and read only noise.
+    pub min_pair: f64,
+    /// Consecutive readings a row (top, bottom) must be unloaded for a call.
+    pub persist: usize,
+    /// Consecutive readings a column (left, right) must be unloaded for a call: the columns sit
+    /// at the patch's rim and read a fraction of the rows' load, so noise empties them more often.
+    pub column_persist: usize,
+}
+
+impl Default for SideRule {
+    fn default() -> Self {
+        Self {
+            fraction: 0.25,
+            min_total: 0.5,
+            min_pair: 1.0,
+            persist: 3,
+            column_persist: 4,
+        }
+    }
+}
+
+/// What one reading says under the general rule.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SideCall {
+    /// Too little force to tell.
+    NoContact,
+    /// On a face.
+    Face,
+    /// At an edge on `side`; `direction` is the unit chart direction (u, v) of the unloaded
+    /// part, ((B − T)/S, (L − R)/(L + R)) normalised (the columns' term 0 below `min_pair`):
+    /// the edge's direction in any direction of the contact plane (a corner shows as a diagonal).
+    Edge {
+        /// The side with the smallest share.
+        side: EdgeSide,
+        /// Chart direction (u, v) towards the unloaded part.
+        direction: [f64; 2],
+    },
+}
+
+impl SideRule {
+    /// Each side's share of its pair (top, bottom, left, right; the columns' None below
+    /// `min_pair`) and the direction of [`SideCall::Edge`]; None below `min_total`.
+    fn shares(&self, r: &[f64; SENSORS_PER_FINGER]) -> Option<([Option<f64>; 4], [f64; 2])> {
+        let total: f64 = r.iter().sum();
+        if total.is_nan() || total < self.min_total {
+            return None;
+        }
+        let sum = |side: EdgeSide| side.sensors().iter().map(|&k| r[k]).sum::<f64>();
+        let (t, b, l, rr) = (
+            sum(EdgeSide::Top),
+            sum(EdgeSide::Bottom),
+            sum(EdgeSide::Left),
+            sum(EdgeSide::Right),
+        );
+        let pair = l + rr;
+        let columns = pair >= self.min_pair && pair > 0.0;
+        let col = |x: f64| columns.then(|| x / pair);
+        let du = (b - t) / total;
+        let dv = if columns { (l - rr) / pair } else { 0.0 };
+        let n = du.hypot(dv);
+        let direction = if n > 1e-12 {
+            [du / n, dv / n]
+        } else {
+            [0.0, 0.0]
+        };
+        Some((
+            [Some(t / total), Some(b / total), col(l), col(rr)],
+            direction,
+        ))
+    }
+
+    /// Which sides are unloaded in one reading (top, bottom, left, right: share below
+    /// `fraction`); None when the total is below `min_total`.
+    pub fn unloaded(&self, r: &[f64; SENSORS_PER_FINGER]) -> Option<[bool; 4]> {
+        let (sh, _) = self.shares(r)?;
+        Some(sh.map(|s| s.is_some_and(|s| s < self.fraction)))
+    }
+
+    /// Consecutive readings side `side` must be unloaded for a call.
+    pub fn persist_of(&self, side: EdgeSide) -> usize {
+        match side {
+            EdgeSide::Top | EdgeSide::Bottom => self.persist.max(1),
+            EdgeSide::Left | EdgeSide::Right => self.column_persist.max(1),
+        }
+    }
+
+    /// Classify one reading (V) of the six sensors: the unloaded side with the smallest share.
+    pub fn classify(&self, r: &[f64; SENSORS_PER_FINGER]) -> SideCall {
+        let Some((sh, direction)) = self.shares(r) else {
+            return SideCall::NoContact;
+        };
+        let lost = EdgeSide::ALL
+            .iter()
+            .zip(sh.iter())
+            .filter_map(|(side, s)| s.filter(|s| *s < self.fraction).map(|s| (*side, s)))
+            .min_by(|x, y| x.1.total_cmp(&y.1));
+        match lost {
+            None => SideCall::Face,
+            Some((side, _)) => SideCall::Edge {
+                side,
+                direction: if direction == [0.0, 0.0] {
+                    side.chart_direction()
+                } else {
+                    direction
+                },
+            },
+        }
+    }
+}
+
+/// The general rule with its persistence counters (state): one run per side, so noise on
+/// one side does not reset another's count.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SideDetector {
+    /// The rule.
+    pub rule: SideRule,
+    runs: [usize; 4],
+}
+
+impl SideDetector {
+    /// A detector for `rule`.
+    pub fn new(rule: SideRule) -> Self {
+        Self { rule, runs: [0; 4] }
+    }
+
+    /// Feed one reading; a side once it has been unloaded on [`SideRule::persist_of`] readings
+    /// in a row (of several, the one unloaded longest beyond its persistence, then the first in
+    /// [`EdgeSide::ALL`]).
+    pub fn update(&mut self, r: &[f64; SENSORS_PER_FINGER]) -> Option<EdgeSide> {
+        let flags = self.rule.unloaded(r).unwrap_or([false; 4]);
+        for (run, f) in self.runs.iter_mut().zip(flags) {
+            *run = if f { *run + 1 } else { 0 };
+        }
+        let mut best: Option<(EdgeSide, usize)> = None;
+        for (side, run) in EdgeSide::ALL.iter().zip(self.runs) {
+            let need = self.rule.persist_of(*side);
+            if run >= need && best.map_or(true, |(_, m)| run - need > m) {
+                best = Some((*side, run - need));
+            }
+        }
+        best.map(|(s, _)| s)
+    }
+}
+
+/// The cube face (1..=6, [`contact::cube::FACE_NORMALS`]) a contact with normal `normal`
+/// (from the fingertip into the object, palm frame) presses on: the face whose outward normal
+/// is most opposed to it. None for a non-finite normal.
+pub fn pressed_face(normal: &Vector3<f64>, object: &Isometry3<f64>) -> Option<usize> {
+    let n_o = object.rotation.inverse() * normal;
+    FACE_NORMALS
+        .iter()
+        .filter(|_| n_o.iter().all(|x| x.is_finite()))
+        .min_by(|a, b| {
+            Vector3::from(a.1)
+                .dot(&n_o)
+                .total_cmp(&Vector3::from(b.1).dot(&n_o))
+        })
+        .map(|(f, _)| *f)
+}
+
+/// The neighbouring face (1..=6) an edge lies towards: the chart direction `direction` (u, v)
+/// on the fingertip at pose `tip` (palm; u along its z, v along its y) taken into the cube's
+/// frame (`object`), projected onto face `face`'s plane, and matched to the face whose outward
+/// normal it is closest to — the face to fold onto ([`contact::cube::CubeNet::fold`]`(face, ·)`).
+/// None when `face` is not 1..=6 or the direction has no part in the face's plane.
+pub fn neighbour_face(
+    direction: [f64; 2],
+    tip: &Isometry3<f64>,
+    object: &Isometry3<f64>,
+    face: usize,
+) -> Option<usize> {
+    let n_p = FACE_NORMALS
+        .iter()
+        .find(|(f, _)| *f == face)
+        .map(|(_, n)| Vector3::from(*n))?;
+    let w =
+        object.rotation.inverse() * (tip.rotation * Vector3::new(0.0, direction[1], direction[0]));
+    let w_t = w - n_p * n_p.dot(&w);
+    if w_t.norm().is_nan() || w_t.norm() <= 1e-9 {
+        return None;
+    }
+    FACE_NORMALS
+        .iter()
+        .filter(|(_, n)| Vector3::from(*n).dot(&n_p).abs() < 0.5)
+        .max_by(|a, b| {
+            Vector3::from(a.1)
+                .dot(&w_t)
+                .total_cmp(&Vector3::from(b.1).dot(&w_t))
+        })
+        .map(|(f, _)| *f)
+}
+
+/// One step of a simulated approach: the noise-free clipped sensor forces and the truth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceStep {
+    /// Noise-free sensor forces (lbf), [`clipped_sensor_forces`].
+    pub forces: [f64; SENSORS_PER_FINGER],
+    /// Distance of the contact point from the approached edge, in (negative: past it).
+    pub distance: f64,
+    /// Fingertip pose (palm).
+    pub tip: Isometry3<f64>,
+    /// The cube's pose (palm).
+    pub object: Isometry3<f64>,
+    /// The face pressed on (1..=6).
+    pub face: usize,
+}
+
+/// One simulated approach towards an edge (mechanics only; noise is added when rated).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ApproachTrace {
+    /// The side of the fingertip the approached edge lies on (at zero roll).
+    pub toward: EdgeSide,
+    /// The face beyond the approached edge (1..=6): the right answer.
+    pub beyond: usize,
+    /// The steps in contact.
+    pub steps: Vec<TraceStep>,
+}
+
+/// Simulate `config.approaches` approaches of fingertip 3 (station 3 faces the cube's +x face,
+/// face 2 of [`contact::cube`]) along its face towards the edge lying on side `toward` of the
+/// fingertip (station frame: top +z, bottom −z, left −y, right +y), at a random depth (0.03–0.08
+/// in), offset along the edge (±1 in), start (0.6–1.5 in from the edge) and roll about the
+/// finger's axis (±5°), the cube held on its table, in steps of `config.step` until the contact
+/// is lost past the edge. The random draws are seeded by `config.seed` and do not depend on the
+/// noise, so every noise level rates the same approaches. The world has no finger–table
+/// contact: the bottom approach runs as if the table did not obstruct the fingertip.
+pub fn approach_traces(
+    bench: &Bench,
+    config: &ApproachConfig,
+    toward: EdgeSide,
+) -> Result<Vec<ApproachTrace>> {
     if bench.fingers.len() < 3 {
         return Err(TestbedError::FingerCount {
             expected: 3,
             got: bench.fingers.len(),
         });
     }
-    if !(config.step > 0.0 && config.step.is_finite() && config.noise >= 0.0) {
+    if !(config.step > 0.0 && config.step.is_finite()) {
         return Err(TestbedError::Procedure {
             procedure: "edge rates".into(),
-            message: format!(
-                "step {} must be positive and noise {} non-negative",
-                config.step, config.noise
-            ),
+            message: format!("step {} must be positive and finite", config.step),
         });
     }
     let mut b = bench.clone();
@@ -253,14 +575,257 @@ pub fn edge_rates(bench: &Bench, rule: EdgeRule, config: ApproachConfig) -> Resu
     let f = 2;
     let r_f = b.fingers[f].radius;
     let station = b.fingers[f].station_pose();
-    let face_x = 33.0 - a; // station frame
-    let top = b.object.position[2] + a;
+    let object0 = b.object_pose();
+    let c_s = station.inverse() * Point3::from(object0.translation.vector);
+    // Approach axis and the axis along the edge (station frame).
+    let (e_s, l_s) = match toward {
+        EdgeSide::Top => (Vector3::z(), Vector3::y()),
+        EdgeSide::Bottom => (-Vector3::z(), Vector3::y()),
+        EdgeSide::Left => (-Vector3::y(), Vector3::z()),
+        EdgeSide::Right => (Vector3::y(), Vector3::z()),
+    };
+    let e_o = object0.rotation.inverse() * (station.rotation * e_s);
+    let beyond = FACE_NORMALS
+        .iter()
+        .max_by(|x, y| {
+            Vector3::from(x.1)
+                .dot(&e_o)
+                .total_cmp(&Vector3::from(y.1).dot(&e_o))
+        })
+        .map_or(0, |(f, _)| *f);
     let rest: Vec<Isometry3<f64>> = b
         .fingers
         .iter()
         .map(|s| s.station_pose() * s.tip_pose())
         .collect();
     let mut rng = StdRng::seed_from_u64(config.seed);
+    let mut out = Vec::with_capacity(config.approaches);
+    for _ in 0..config.approaches {
+        let depth = rng.gen_range(0.03..0.08);
+        let lateral = rng.gen_range(-1.0..1.0);
+        let start = rng.gen_range(0.6..1.5);
+        let roll = rng.gen_range(-5.0f64..5.0).to_radians();
+        let mut world = World::new(&b)?;
+        let mut trace = ApproachTrace {
+            toward,
+            beyond,
+            steps: Vec::new(),
+        };
+        let mut p = a - start;
+        while p <= a + r_f + 1.0 {
+            let x = Vector3::new(c_s.x - a + depth, c_s.y, c_s.z) + e_s * p + l_s * lateral;
+            let tip_s = Isometry3::from_parts(
+                Translation3::from(x),
+                UnitQuaternion::from_euler_angles(roll, 0.0, 0.0),
+            );
+            let mut tips = rest.clone();
+            tips[f] = station * tip_s;
+            world.step(&tips, 0.05)?;
+            let c = world.contacts()[f];
+            p += config.step;
+            if !c.active {
+                if !trace.steps.is_empty() {
+                    break;
+                }
+                continue;
+            }
+            let object = world.object_pose();
+            let forces = clipped_sensor_forces(&model, &c, &tips[f], &object, a, r_f);
+            let q = object.inverse() * Point3::from(c.point);
+            trace.steps.push(TraceStep {
+                forces,
+                distance: a - q.coords.dot(&e_o),
+                tip: tips[f],
+                object,
+                face: pressed_face(&c.normal, &object).unwrap_or(0),
+            });
+        }
+        out.push(trace);
+    }
+    Ok(out)
+}
+
+/// What the approaches towards one edge gave under the general rule.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SideRates {
+    /// The side approached.
+    pub toward: EdgeSide,
+    /// The rule.
+    pub rule: SideRule,
+    /// The settings.
+    pub config: ApproachConfig,
+    /// Approaches whose first call (any side) came while the contact was `near` or farther
+    /// from the edge.
+    pub false_positives: usize,
+    /// Approaches with no call at all.
+    pub false_negatives: usize,
+    /// Approaches whose first call came near the edge but pointed to another face.
+    pub wrong_direction: usize,
+    /// Approaches called near the edge towards the right face.
+    pub detected: usize,
+    /// FP rate (of all approaches).
+    pub fp_rate: f64,
+    /// FN rate.
+    pub fn_rate: f64,
+    /// Wrong-direction rate.
+    pub wrong_rate: f64,
+    /// Distance of the contact from the edge at each correct call, in.
+    pub detect_distance: Vec<f64>,
+    /// First calls by side (top, bottom, left, right), all approaches.
+    pub first_calls: [usize; 4],
+    /// Readings on the face (`near` or farther) called an edge on any side, and all such.
+    pub sample_fp: (usize, usize),
+    /// Readings within `near` of the edge not called an edge on the approached side, and all
+    /// such.
+    pub sample_fn: (usize, usize),
+}
+
+/// Mean, min and max of `xs` (None when empty).
+pub fn mean_min_max(xs: &[f64]) -> Option<[f64; 3]> {
+    if xs.is_empty() {
+        return None;
+    }
+    let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+    let min = xs.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Some([mean, min, max])
+}
+
+fn gauss(rng: &mut StdRng) -> f64 {
+    let u1: f64 = rng.gen::<f64>().max(1e-300);
+    let u2: f64 = rng.gen::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// The noise generator of the rates (seeded from `config.seed`, apart from the approaches').
+fn noise_rng(config: &ApproachConfig) -> StdRng {
+    StdRng::seed_from_u64(config.seed ^ 0x0618_ED6E)
+}
+
+fn check_noise(config: &ApproachConfig) -> Result<()> {
+    if config.noise >= 0.0 && config.noise.is_finite() {
+        Ok(())
+    } else {
+        Err(TestbedError::Procedure {
+            procedure: "edge rates".into(),
+            message: format!("noise {} must be non-negative and finite", config.noise),
+        })
+    }
+}
+
+/// Noisy readings (V) of one trace step: the bench's electronics with noise σ = `noise`.
+fn noisy(model: &SensorModel, s: &TraceStep, noise: f64, rng: &mut StdRng) -> [f64; 6] {
+    let mut r = [0.0; SENSORS_PER_FINGER];
+    for k in 0..SENSORS_PER_FINGER {
+        r[k] = model.volts(s.forces[k], gauss(rng) * noise);
+    }
+    r
+}
+
+/// Rate the general rule on simulated approaches ([`approach_traces`]) with noise σ =
+/// `config.noise`: each approach's first call decides (FP when `near` or farther from the
+/// edge; else right or wrong direction by [`neighbour_face`] of the called side against the
+/// face beyond the edge; FN when nothing is called).
+pub fn side_rates_from(
+    traces: &[ApproachTrace],
+    model: &SensorModel,
+    rule: SideRule,
+    config: ApproachConfig,
+) -> Result<SideRates> {
+    check_noise(&config)?;
+    let toward = traces.first().map_or(EdgeSide::Top, |t| t.toward);
+    let mut rng = noise_rng(&config);
+    let mut out = SideRates {
+        toward,
+        rule,
+        config,
+        false_positives: 0,
+        false_negatives: 0,
+        wrong_direction: 0,
+        detected: 0,
+        fp_rate: 0.0,
+        fn_rate: 0.0,
+        wrong_rate: 0.0,
+        detect_distance: Vec::new(),
+        first_calls: [0; 4],
+        sample_fp: (0, 0),
+        sample_fn: (0, 0),
+    };
+    for t in traces {
+        let mut det = SideDetector::new(rule);
+        let mut call: Option<(f64, EdgeSide, &TraceStep)> = None;
+        for s in &t.steps {
+            let r = noisy(model, s, config.noise, &mut rng);
+            let c = rule.classify(&r);
+            if s.distance >= config.near {
+                out.sample_fp.1 += 1;
+                out.sample_fp.0 += matches!(c, SideCall::Edge { .. }) as usize;
+            } else {
+                out.sample_fn.1 += 1;
+                out.sample_fn.0 +=
+                    !matches!(c, SideCall::Edge { side, .. } if side == t.toward) as usize;
+            }
+            if let Some(side) = det.update(&r) {
+                if call.is_none() {
+                    call = Some((s.distance, side, s));
+                }
+            }
+        }
+        match call {
+            Some((d, side, s)) => {
+                out.first_calls[EdgeSide::ALL.iter().position(|x| *x == side).unwrap_or(0)] += 1;
+                if d >= config.near {
+                    out.false_positives += 1;
+                } else if neighbour_face(side.chart_direction(), &s.tip, &s.object, s.face)
+                    == Some(t.beyond)
+                {
+                    out.detected += 1;
+                    out.detect_distance.push(d);
+                } else {
+                    out.wrong_direction += 1;
+                }
+            }
+            None => out.false_negatives += 1,
+        }
+    }
+    let n = traces.len().max(1) as f64;
+    out.fp_rate = out.false_positives as f64 / n;
+    out.fn_rate = out.false_negatives as f64 / n;
+    out.wrong_rate = out.wrong_direction as f64 / n;
+    Ok(out)
+}
+
+/// [`approach_traces`] towards `toward` then [`side_rates_from`] at `config.noise`.
+pub fn side_rates(
+    bench: &Bench,
+    rule: SideRule,
+    config: ApproachConfig,
+    toward: EdgeSide,
+) -> Result<SideRates> {
+    check_noise(&config)?;
+    let traces = approach_traces(bench, &config, toward)?;
+    side_rates_from(&traces, &SensorModel::new(&bench.sensors)?, rule, config)
+}
+
+/// The top-edge rule ([`EdgeRule`]) on `config.approaches` noisy approaches up face 2 to its top
+/// edge ([`approach_traces`] towards [`EdgeSide::Top`]); every reading is classified and an
+/// approach ends when the contact is lost past the edge.
+pub fn edge_rates(bench: &Bench, rule: EdgeRule, config: ApproachConfig) -> Result<EdgeRates> {
+    check_noise(&config)?;
+    let traces = approach_traces(bench, &config, EdgeSide::Top)?;
+    edge_rates_from(&traces, &SensorModel::new(&bench.sensors)?, rule, config)
+}
+
+/// The top-edge rule ([`EdgeRule`]) rated on given approach traces (towards the top edge) with
+/// noise σ = `config.noise`; the first call decides (FP when `near` or farther from the edge).
+pub fn edge_rates_from(
+    traces: &[ApproachTrace],
+    model: &SensorModel,
+    rule: EdgeRule,
+    config: ApproachConfig,
+) -> Result<EdgeRates> {
+    check_noise(&config)?;
+    let mut rng = noise_rng(&config);
     let mut out = EdgeRates {
         rule,
         config,
@@ -273,41 +838,13 @@ pub fn edge_rates(bench: &Bench, rule: EdgeRule, config: ApproachConfig) -> Resu
         sample_fp: (0, 0),
         sample_fn: (0, 0),
     };
-    for _ in 0..config.approaches {
-        let depth = rng.gen_range(0.03..0.08);
-        let y = rng.gen_range(-1.0..1.0);
-        let below = rng.gen_range(0.6..1.5);
-        let roll = rng.gen_range(-5.0f64..5.0).to_radians();
-        let mut world = World::new(&b)?;
+    for t in traces {
         let mut det = EdgeDetector::new(rule);
         let mut call: Option<f64> = None;
-        let mut touched = false;
-        let mut z = top - below;
-        loop {
-            let tip_s = Isometry3::from_parts(
-                Translation3::new(face_x + depth, y, z),
-                UnitQuaternion::from_euler_angles(roll, 0.0, 0.0),
-            );
-            let mut tips = rest.clone();
-            tips[f] = station * tip_s;
-            world.step(&tips, 0.05)?;
-            let c = world.contacts()[f];
-            if !c.active {
-                if touched || z > top + r_f {
-                    break;
-                }
-                z += config.step;
-                continue;
-            }
-            touched = true;
-            let forces = clipped_sensor_forces(&model, &c, &tips[f], &world.object_pose(), a, r_f);
-            let mut r = [0.0; SENSORS_PER_FINGER];
-            for k in 0..SENSORS_PER_FINGER {
-                r[k] = model.volts(forces[k], gauss(&mut rng) * config.noise);
-            }
-            let dist = world.object_pose().translation.vector.z + a - c.point.z;
+        for s in &t.steps {
+            let r = noisy(model, s, config.noise, &mut rng);
             let is_edge = rule.classify(&r) == EdgeCall::Edge;
-            if dist >= config.near {
+            if s.distance >= config.near {
                 out.sample_fp.1 += 1;
                 out.sample_fp.0 += is_edge as usize;
             } else {
@@ -315,9 +852,8 @@ pub fn edge_rates(bench: &Bench, rule: EdgeRule, config: ApproachConfig) -> Resu
                 out.sample_fn.0 += (!is_edge) as usize;
             }
             if det.update(&r) && call.is_none() {
-                call = Some(dist);
+                call = Some(s.distance);
             }
-            z += config.step;
         }
         match call {
             Some(d) if d >= config.near => out.false_positives += 1,
@@ -328,7 +864,7 @@ pub fn edge_rates(bench: &Bench, rule: EdgeRule, config: ApproachConfig) -> Resu
             None => out.false_negatives += 1,
         }
     }
-    let n = config.approaches.max(1) as f64;
+    let n = traces.len().max(1) as f64;
     out.fp_rate = out.false_positives as f64 / n;
     out.fn_rate = out.false_negatives as f64 / n;
     Ok(out)

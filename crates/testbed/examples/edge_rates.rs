@@ -50,6 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     "false_positives": r.false_positives, "false_negatives": r.false_negatives,
                     "wrong_direction": r.wrong_direction, "detected": r.detected,
                     "first_calls_top_bottom_left_right": r.first_calls,
+                    "called_within_0.02_in": r.detect_distance.iter().filter(|d| **d < 0.02).count(),
                     "detect_distance_in": d.map(|d| serde_json::json!({"mean": d[0], "min": d[1], "max": d[2]})),
                     "sample_fp": r.sample_fp, "sample_fn": r.sample_fn,
                 })

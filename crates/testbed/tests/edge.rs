@@ -186,8 +186,14 @@ fn no_call_on_the_face_centre() {
     let mut rng = StdRng::seed_from_u64(9);
     for depth in [0.03, 0.05, 0.08] {
         let a = (2.0 * r_f * depth - depth * depth).sqrt();
-        for n in [0.15, 0.3] {
+        for n in [0.4, 0.7] {
             let f = model.sensor_forces(n, a, 0.0, 0.0);
+            let clean: [f64; 6] = std::array::from_fn(|k| model.volts(f[k], 0.0));
+            assert_eq!(
+                SideRule::default().classify(&clean),
+                SideCall::Face,
+                "{clean:?}"
+            );
             let mut det = SideDetector::new(SideRule::default());
             for _ in 0..400 {
                 let r: [f64; 6] = std::array::from_fn(|k| {

@@ -7,7 +7,10 @@ use crate::error::CliError;
 use crate::report::{Section, Table};
 use crate::suite::testbed::{header, outcome_cells, run, stop_reason};
 use serde_json::json;
-use testbed::edge::{edge_rates, ApproachConfig, EdgeRule};
+use testbed::edge::{
+    approach_traces, edge_rates, mean_min_max, side_rates_from, ApproachConfig, EdgeRule, EdgeSide,
+    SideRule,
+};
 use testbed::Bench;
 
 /// Table 6.2's trials: the file and the dissertation's result.
@@ -90,6 +93,45 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
             "sample_fp": [r.sample_fp.0, r.sample_fp.1], "sample_fn": [r.sample_fn.0, r.sample_fn.1],
         }));
     }
+    // The general rule (any side; decision 0760) on approaches towards each edge of the face.
+    let side_rule = SideRule::default();
+    let model = testbed::SensorModel::new(&Bench::cube().sensors)
+        .map_err(|e| CliError::internal(e.to_string()))?;
+    let mut side_rates = Vec::new();
+    let mut side_text = Vec::new();
+    for side in EdgeSide::ALL {
+        let base = ApproachConfig {
+            approaches,
+            ..ApproachConfig::default()
+        };
+        let traces = approach_traces(&Bench::cube(), &base, side)
+            .map_err(|e| CliError::internal(e.to_string()))?;
+        let mut cells = Vec::new();
+        for noise in [0.005, 0.05, 0.2, 0.5] {
+            let r = side_rates_from(&traces, &model, side_rule, ApproachConfig { noise, ..base })
+                .map_err(|e| CliError::internal(e.to_string()))?;
+            let d = mean_min_max(&r.detect_distance);
+            cells.push(format!(
+                "σ {noise} V: {}/{}/{} FP/FN/wrong, {}",
+                r.false_positives,
+                r.false_negatives,
+                r.wrong_direction,
+                d.map_or("none called".into(), |d| format!(
+                    "{:.3} in ({:.3}–{:.3})",
+                    d[0], d[1], d[2]
+                ))
+            ));
+            side_rates.push(json!({
+                "edge": side.name(), "beyond_face": traces.first().map(|t| t.beyond),
+                "noise_v": noise, "approaches": approaches,
+                "false_positives": r.false_positives, "false_negatives": r.false_negatives,
+                "wrong_direction": r.wrong_direction, "detected": r.detected,
+                "detect_distance_in": d.map(|d| json!({"mean": d[0], "min": d[1], "max": d[2]})),
+                "sample_fp": [r.sample_fp.0, r.sample_fp.1], "sample_fn": [r.sample_fn.0, r.sample_fn.1],
+            }));
+        }
+        side_text.push(format!("{} edge — {}", side.name(), cells.join("; ")));
+    }
     Ok(Section {
         id: "cube".into(),
         title: "The cube: face and edge grasps (Table 6.2) and edge detection (Fig 6.18)".into(),
@@ -117,12 +159,30 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
                 rule.persist,
                 rate_text.join("; ")
             ),
+            format!(
+                "Edge direction (decision 0760): the same approaches towards each edge of the +x \
+                 face ({approaches} per edge and noise level). A side of the grid — the top row \
+                 (1, 2, 6), the bottom row (3, 4, 5) or a side column (2, 3 or 5, 6) — is unloaded \
+                 when its share of its pair (rows of the total, columns of the two columns, \
+                 compared only above {} V) is under {:.0} %, for {} readings in a row (rows) or \
+                 {} (columns); the called side gives the face to fold onto. The columns sit at \
+                 the patch's rim, so side edges are called earlier (≈ 0.1–0.2 in out) but are \
+                 the ones noise disturbs. Per edge: FP/FN/wrong-direction and the distance from \
+                 the edge at the correct calls (mean, min–max). {}.",
+                side_rule.min_pair,
+                side_rule.fraction * 100.0,
+                side_rule.persist,
+                side_rule.column_persist,
+                side_text.join(". ")
+            ),
         ],
         figures: vec![],
         table: Some(Table {
             header: header(&["translation", "dissertation"]),
             rows,
         }),
-        results: json!({ "experiments": results, "edge_rates": rates }),
+        results: json!({
+            "experiments": results, "edge_rates": rates, "edge_side_rates": side_rates,
+        }),
     })
 }

@@ -1,13 +1,15 @@
 //! Edge detection rates (§6.3.2, Fig 6.18) over noisy simulated approaches of fingertip 3 along
 //! the cube's +x face (face 2) towards each of its four edges:
-//! `cargo run --release -p testbed --example edge_rates -- [N] [top,bottom,left,right]`.
+//! `cargo run --release -p testbed --example edge_rates -- [N] [top,bottom,left,right] [TILT°]`.
 //! The approaches towards one edge are simulated once and rated at σ = 0.005, 0.05, 0.2 and
-//! 0.5 V. Prints one JSON line per edge and noise level for the general rule (`SideRule`), and
-//! for the top edge also the top-only rule (`EdgeRule`).
+//! 0.5 V. Prints one JSON line per edge and noise level for the general rule (`SideRule`,
+//! `"reference": "centred"`), for the top edge also the top-only rule (`EdgeRule`), and with a
+//! tilt (the contact up to r_f·tilt off the grid's centre) also the general rule against the
+//! full patch at the contact's chart point (`"reference": "chart"`).
 
 use testbed::edge::{
-    approach_traces, edge_rates_from, mean_min_max, side_rates_from, ApproachConfig, EdgeRule,
-    EdgeSide, SideRule,
+    approach_traces, edge_rates_from, mean_min_max, side_rates_from, side_rates_from_expected,
+    ApproachConfig, EdgeRule, EdgeSide, SideRule,
 };
 use testbed::{Bench, SensorModel};
 
@@ -16,6 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(100);
     let sides: Vec<EdgeSide> = match args.next() {
         None => EdgeSide::ALL.to_vec(),
+        Some(list) if list == "all" => EdgeSide::ALL.to_vec(),
         Some(list) => list
             .split(',')
             .map(|w| {
@@ -28,12 +31,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             })
             .collect::<Result<_, _>>()?,
     };
+    let tilt_deg: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(0.0);
     let bench = Bench::cube();
     let model = SensorModel::new(&bench.sensors)?;
     let rule = SideRule::default();
     let top_rule = EdgeRule::default();
     let base = ApproachConfig {
         approaches: n,
+        tilt: tilt_deg.to_radians(),
         ..ApproachConfig::default()
     };
     for side in sides {
@@ -45,7 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!(
                 "{}",
                 serde_json::json!({
-                    "rule": "side", "edge": side.name(), "beyond_face": traces.first().map(|t| t.beyond),
+                    "rule": "side", "reference": "centred", "tilt_deg": tilt_deg, "edge": side.name(), "beyond_face": traces.first().map(|t| t.beyond),
                     "approaches": n, "noise_v": noise, "side_rule": rule,
                     "false_positives": r.false_positives, "false_negatives": r.false_negatives,
                     "wrong_direction": r.wrong_direction, "detected": r.detected,
@@ -55,6 +60,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     "sample_fp": r.sample_fp, "sample_fn": r.sample_fn,
                 })
             );
+            if tilt_deg > 0.0 {
+                let r = side_rates_from_expected(&traces, &model, rule, config)?;
+                let d = mean_min_max(&r.detect_distance);
+                println!(
+                    "{}",
+                    serde_json::json!({
+                        "rule": "side", "reference": "chart", "tilt_deg": tilt_deg, "edge": side.name(),
+                        "approaches": n, "noise_v": noise,
+                        "false_positives": r.false_positives, "false_negatives": r.false_negatives,
+                        "wrong_direction": r.wrong_direction, "detected": r.detected,
+                        "first_calls_top_bottom_left_right": r.first_calls,
+                        "called_within_0.02_in": r.detect_distance.iter().filter(|d| **d < 0.02).count(),
+                        "detect_distance_in": d.map(|d| serde_json::json!({"mean": d[0], "min": d[1], "max": d[2]})),
+                        "sample_fp": r.sample_fp, "sample_fn": r.sample_fn,
+                    })
+                );
+            }
             if side == EdgeSide::Top {
                 let r = edge_rates_from(&traces, &model, top_rule, config)?;
                 let d = mean_min_max(&r.detect_distance);

@@ -198,6 +198,11 @@ pub struct ApproachConfig {
     pub near: f64,
     /// Step of the fingertip along the face, in.
     pub step: f64,
+    /// Largest tilt of the fingertip about the station's y and z axes, rad (drawn uniformly in
+    /// ±tilt for each; 0: none, the contact at the middle of the sensor grid). A tilt θ moves
+    /// the contact r_f·θ off the grid's centre on the fingertip, as rolling does.
+    #[serde(default)]
+    pub tilt: f64,
 }
 
 impl Default for ApproachConfig {
@@ -208,6 +213,7 @@ impl Default for ApproachConfig {
             seed: 618,
             near: 0.25,
             step: 0.02,
+            tilt: 0.0,
         }
     }
 }
@@ -397,10 +403,39 @@ impl SideRule {
     }
 
     /// Which sides are unloaded in one reading (top, bottom, left, right: share below
-    /// `fraction`); None when the total is below `min_total`.
+    /// `fraction`); None when the total is below `min_total`. The reference is a full patch
+    /// centred on the grid, whose every share is 1/2.
     pub fn unloaded(&self, r: &[f64; SENSORS_PER_FINGER]) -> Option<[bool; 4]> {
         let (sh, _) = self.shares(r)?;
         Some(sh.map(|s| s.is_some_and(|s| s < self.fraction)))
+    }
+
+    /// [`SideRule::unloaded`] against the readings `expected` a full patch would give where the
+    /// contact is believed to be on the fingertip (any scale; e.g. [`SensorModel::sensor_forces`]
+    /// at the planned chart point): a side is unloaded when its share is below
+    /// 2·`fraction`·(its expected share), and is not judged where it expects under 5 % (off
+    /// the patch). With a centred patch (expected shares 1/2) this is [`SideRule::unloaded`].
+    pub fn unloaded_at(
+        &self,
+        r: &[f64; SENSORS_PER_FINGER],
+        expected: &[f64; SENSORS_PER_FINGER],
+    ) -> Option<[bool; 4]> {
+        let (sh, _) = self.shares(r)?;
+        let free = SideRule {
+            min_total: 0.0,
+            min_pair: 0.0,
+            ..*self
+        };
+        let Some((ex, _)) = free.shares(expected) else {
+            return Some([false; 4]);
+        };
+        let mut out = [false; 4];
+        for k in 0..4 {
+            if let (Some(m), Some(e)) = (sh[k], ex[k]) {
+                out[k] = e >= 0.05 && m < 2.0 * self.fraction * e;
+            }
+        }
+        Some(out)
     }
 
     /// Consecutive readings side `side` must be unloaded for a call.
@@ -455,6 +490,20 @@ impl SideDetector {
     /// [`EdgeSide::ALL`]).
     pub fn update(&mut self, r: &[f64; SENSORS_PER_FINGER]) -> Option<EdgeSide> {
         let flags = self.rule.unloaded(r).unwrap_or([false; 4]);
+        self.feed(flags)
+    }
+
+    /// [`SideDetector::update`] with the reference of [`SideRule::unloaded_at`].
+    pub fn update_at(
+        &mut self,
+        r: &[f64; SENSORS_PER_FINGER],
+        expected: &[f64; SENSORS_PER_FINGER],
+    ) -> Option<EdgeSide> {
+        let flags = self.rule.unloaded_at(r, expected).unwrap_or([false; 4]);
+        self.feed(flags)
+    }
+
+    fn feed(&mut self, flags: [bool; 4]) -> Option<EdgeSide> {
         for (run, f) in self.runs.iter_mut().zip(flags) {
             *run = if f { *run + 1 } else { 0 };
         }
@@ -530,6 +579,9 @@ pub struct TraceStep {
     pub object: Isometry3<f64>,
     /// The face pressed on (1..=6).
     pub face: usize,
+    /// What a full (unclipped) patch at the contact's chart point would put on the sensors
+    /// (lbf, [`SensorModel::sensor_forces`]): the reference of [`SideRule::unloaded_at`].
+    pub expected: [f64; SENSORS_PER_FINGER],
 }
 
 /// One simulated approach towards an edge (mechanics only; noise is added when rated).
@@ -562,10 +614,13 @@ pub fn approach_traces(
             got: bench.fingers.len(),
         });
     }
-    if !(config.step > 0.0 && config.step.is_finite()) {
+    if !(config.step > 0.0 && config.step.is_finite() && (0.0..0.5).contains(&config.tilt)) {
         return Err(TestbedError::Procedure {
             procedure: "edge rates".into(),
-            message: format!("step {} must be positive and finite", config.step),
+            message: format!(
+                "step {} must be positive and finite, tilt {} rad in [0, 0.5)",
+                config.step, config.tilt
+            ),
         });
     }
     let mut b = bench.clone();
@@ -605,6 +660,15 @@ pub fn approach_traces(
         let lateral = rng.gen_range(-1.0..1.0);
         let start = rng.gen_range(0.6..1.5);
         let roll = rng.gen_range(-5.0f64..5.0).to_radians();
+        let (pitch, yaw) = if config.tilt > 0.0 {
+            (
+                rng.gen_range(-config.tilt..config.tilt),
+                rng.gen_range(-config.tilt..config.tilt),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let rot = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
         let mut world = World::new(&b)?;
         let mut trace = ApproachTrace {
             toward,
@@ -613,10 +677,12 @@ pub fn approach_traces(
         };
         let mut p = a - start;
         while p <= a + r_f + 1.0 {
-            let x = Vector3::new(c_s.x - a + depth, c_s.y, c_s.z) + e_s * p + l_s * lateral;
+            // The fingertip's centre r_f − depth out of the face; its frame f at the tip.
+            let centre =
+                Vector3::new(c_s.x - a + depth - r_f, c_s.y, c_s.z) + e_s * p + l_s * lateral;
             let tip_s = Isometry3::from_parts(
-                Translation3::from(x),
-                UnitQuaternion::from_euler_angles(roll, 0.0, 0.0),
+                Translation3::from(centre + rot * Vector3::new(r_f, 0.0, 0.0)),
+                rot,
             );
             let mut tips = rest.clone();
             tips[f] = station * tip_s;
@@ -638,6 +704,12 @@ pub fn approach_traces(
                 tip: tips[f],
                 object,
                 face: pressed_face(&c.normal, &object).unwrap_or(0),
+                expected: model.sensor_forces(
+                    c.normal_force,
+                    c.patch_radius,
+                    c.chart[0],
+                    c.chart[1],
+                ),
             });
         }
         out.push(trace);
@@ -673,10 +745,10 @@ pub struct SideRates {
     pub detect_distance: Vec<f64>,
     /// First calls by side (top, bottom, left, right), all approaches.
     pub first_calls: [usize; 4],
-    /// Readings on the face (`near` or farther) called an edge on any side, and all such.
+    /// Readings on the face (`near` or farther) with any side unloaded (before persistence),
+    /// and all such.
     pub sample_fp: (usize, usize),
-    /// Readings within `near` of the edge not called an edge on the approached side, and all
-    /// such.
+    /// Readings within `near` of the edge whose approached side is not unloaded, and all such.
     pub sample_fn: (usize, usize),
 }
 
@@ -732,6 +804,28 @@ pub fn side_rates_from(
     rule: SideRule,
     config: ApproachConfig,
 ) -> Result<SideRates> {
+    rate_sides(traces, model, rule, config, false)
+}
+
+/// [`side_rates_from`] with each reading judged against the full patch at the contact's chart
+/// point ([`TraceStep::expected`], [`SideRule::unloaded_at`]) instead of a centred one — the
+/// contact's place on the fingertip taken as known (from the plan or the model), not sensed.
+pub fn side_rates_from_expected(
+    traces: &[ApproachTrace],
+    model: &SensorModel,
+    rule: SideRule,
+    config: ApproachConfig,
+) -> Result<SideRates> {
+    rate_sides(traces, model, rule, config, true)
+}
+
+fn rate_sides(
+    traces: &[ApproachTrace],
+    model: &SensorModel,
+    rule: SideRule,
+    config: ApproachConfig,
+    expected: bool,
+) -> Result<SideRates> {
     check_noise(&config)?;
     let toward = traces.first().map_or(EdgeSide::Top, |t| t.toward);
     let mut rng = noise_rng(&config);
@@ -756,16 +850,29 @@ pub fn side_rates_from(
         let mut call: Option<(f64, EdgeSide, &TraceStep)> = None;
         for s in &t.steps {
             let r = noisy(model, s, config.noise, &mut rng);
-            let c = rule.classify(&r);
+            let flags = if expected {
+                rule.unloaded_at(&r, &s.expected)
+            } else {
+                rule.unloaded(&r)
+            }
+            .unwrap_or([false; 4]);
+            let k = EdgeSide::ALL
+                .iter()
+                .position(|x| *x == t.toward)
+                .unwrap_or(0);
             if s.distance >= config.near {
                 out.sample_fp.1 += 1;
-                out.sample_fp.0 += matches!(c, SideCall::Edge { .. }) as usize;
+                out.sample_fp.0 += flags.iter().any(|f| *f) as usize;
             } else {
                 out.sample_fn.1 += 1;
-                out.sample_fn.0 +=
-                    !matches!(c, SideCall::Edge { side, .. } if side == t.toward) as usize;
+                out.sample_fn.0 += (!flags[k]) as usize;
             }
-            if let Some(side) = det.update(&r) {
+            let called = if expected {
+                det.update_at(&r, &s.expected)
+            } else {
+                det.update(&r)
+            };
+            if let Some(side) = called {
                 if call.is_none() {
                     call = Some((s.distance, side, s));
                 }

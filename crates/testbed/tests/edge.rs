@@ -205,3 +205,53 @@ fn no_call_on_the_face_centre() {
         }
     }
 }
+
+#[test]
+fn chart_reference_for_an_off_centre_contact() {
+    let bench = Bench::cube();
+    let model = SensorModel::new(&bench.sensors).unwrap();
+    let rule = SideRule::default();
+    let volts = |f: [f64; 6]| -> [f64; 6] { std::array::from_fn(|k| model.volts(f[k], 0.0)) };
+    // Centred: the chart reference is the centred rule.
+    let centred = model.sensor_forces(0.6, 0.37, 0.0, 0.0);
+    assert_eq!(
+        rule.unloaded_at(&volts(centred), &centred),
+        rule.unloaded(&volts(centred))
+    );
+    // A full patch 0.15 in up the fingertip (as after rolling), on the middle of a face: the
+    // centred rule sees the bottom row unloaded, the chart reference sees a face.
+    let up = model.sensor_forces(0.6, 0.37, 0.15, 0.0);
+    assert_eq!(rule.unloaded(&volts(up)), Some([false, true, false, false]));
+    assert_eq!(rule.unloaded_at(&volts(up), &up), Some([false; 4]));
+    // The same contact with its top row emptied by an edge: unloaded on top.
+    let mut cut = volts(up);
+    for &k in EdgeSide::Top.sensors() {
+        cut[k] = 0.0;
+    }
+    assert!(rule.unloaded_at(&cut, &up).unwrap()[0]);
+    let mut d = SideDetector::new(rule);
+    let calls: Vec<_> = (0..3).map(|_| d.update_at(&cut, &up)).collect();
+    assert_eq!(calls, [None, None, Some(EdgeSide::Top)]);
+}
+
+#[test]
+fn tilted_approaches_need_the_chart_reference() {
+    // Fingertips tilted up to 5° (contact up to 0.12 in off the grid's centre), towards the top
+    // edge: the centred rule calls edges on the face, the chart reference does not.
+    let bench = Bench::cube();
+    let model = SensorModel::new(&bench.sensors).unwrap();
+    let cfg = ApproachConfig {
+        approaches: 8,
+        noise: 0.05,
+        tilt: 5f64.to_radians(),
+        ..ApproachConfig::default()
+    };
+    let traces = approach_traces(&bench, &cfg, EdgeSide::Top).unwrap();
+    let centred = side_rates_from(&traces, &model, SideRule::default(), cfg).unwrap();
+    let chart =
+        testbed::edge::side_rates_from_expected(&traces, &model, SideRule::default(), cfg).unwrap();
+    assert!(centred.false_positives >= 2, "{centred:?}");
+    assert_eq!(chart.false_positives, 0, "{chart:?}");
+    assert!(chart.detected >= 7, "{chart:?}");
+    assert!(approach_traces(&bench, &ApproachConfig { tilt: 1.0, ..cfg }, EdgeSide::Top).is_err());
+}

@@ -474,15 +474,31 @@ impl SideRule {
 /// one side does not reset another's count.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SideDetector {
-    /// The rule.
+    /// The rule ([`SideDetector::update`], [`SideDetector::update_at`]).
     pub rule: SideRule,
+    /// Readings in a row each side must be unloaded (top, bottom, left, right).
+    pub persist: [usize; 4],
     runs: [usize; 4],
 }
 
 impl SideDetector {
     /// A detector for `rule`.
     pub fn new(rule: SideRule) -> Self {
-        Self { rule, runs: [0; 4] }
+        Self {
+            rule,
+            persist: EdgeSide::ALL.map(|s| rule.persist_of(s)),
+            runs: [0; 4],
+        }
+    }
+
+    /// A detector fed with flags ([`SideDetector::feed`]) needing `persist` readings in a row
+    /// per side (top, bottom, left, right; at least 1).
+    pub fn with_persistence(persist: [usize; 4]) -> Self {
+        Self {
+            rule: SideRule::default(),
+            persist: persist.map(|p| p.max(1)),
+            runs: [0; 4],
+        }
     }
 
     /// Feed one reading; a side once it has been unloaded on [`SideRule::persist_of`] readings
@@ -503,18 +519,138 @@ impl SideDetector {
         self.feed(flags)
     }
 
-    fn feed(&mut self, flags: [bool; 4]) -> Option<EdgeSide> {
+    /// Feed one reading's unloaded flags (top, bottom, left, right); the call as in
+    /// [`SideDetector::update`].
+    pub fn feed(&mut self, flags: [bool; 4]) -> Option<EdgeSide> {
         for (run, f) in self.runs.iter_mut().zip(flags) {
             *run = if f { *run + 1 } else { 0 };
         }
         let mut best: Option<(EdgeSide, usize)> = None;
-        for (side, run) in EdgeSide::ALL.iter().zip(self.runs) {
-            let need = self.rule.persist_of(*side);
+        for ((side, run), need) in EdgeSide::ALL.iter().zip(self.runs).zip(self.persist) {
             if run >= need && best.map_or(true, |(_, m)| run - need > m) {
                 best = Some((*side, run - need));
             }
         }
         best.map(|(s, _)| s)
+    }
+}
+
+/// The centroid rule: the force centroid's offset from where a full patch would put it
+/// (the brief's alternative to group shares; decision 0760). With c the force centroid of the
+/// readings ([`crate::sensors::force_centroid`], appendix C.9) and c₀ that of the readings a full
+/// patch gives at the contact's believed chart point (c₀ = 0 for a centred patch), d = c − c₀:
+/// with S ≥ `min_total`, the top is unloaded when −d_u > `shift_u`, the bottom when
+/// d_u > `shift_u`, the left when d_v > `shift_v`, the right when −d_v > `shift_v` (the lost
+/// part pulls the centroid away from its side); `persist` readings in a row make the call.
+/// The direction of the edge is −d (any direction in the contact plane).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CentroidRule {
+    /// No call below this total reading (V).
+    pub min_total: f64,
+    /// Offset of the centroid along u (rows) that makes a call, in (the rows are ±s apart).
+    pub shift_u: f64,
+    /// Offset along v (columns), in (the columns are 2s apart).
+    pub shift_v: f64,
+    /// Consecutive readings a side must be unloaded.
+    pub persist: usize,
+    /// Sensor spacing s, in (SPEC.md: 3/16).
+    pub spacing: f64,
+}
+
+impl Default for CentroidRule {
+    fn default() -> Self {
+        Self {
+            min_total: 0.5,
+            shift_u: 0.05,
+            shift_v: 0.08,
+            persist: 3,
+            spacing: 3.0 / 16.0,
+        }
+    }
+}
+
+impl CentroidRule {
+    /// The centroid offset d = c − c₀ (in; `expected` None: a centred patch, c₀ = 0); None
+    /// below `min_total` or when `expected` reads nothing.
+    pub fn offset(
+        &self,
+        r: &[f64; SENSORS_PER_FINGER],
+        expected: Option<&[f64; SENSORS_PER_FINGER]>,
+    ) -> Option<[f64; 2]> {
+        let total: f64 = r.iter().sum();
+        if total.is_nan() || total < self.min_total {
+            return None;
+        }
+        let c = crate::sensors::force_centroid(r, self.spacing)?;
+        let c0 = match expected {
+            Some(e) => crate::sensors::force_centroid(e, self.spacing)?,
+            None => [0.0, 0.0],
+        };
+        Some([c[0] - c0[0], c[1] - c0[1]])
+    }
+
+    /// Which sides are unloaded (top, bottom, left, right); None as [`CentroidRule::offset`].
+    pub fn unloaded(
+        &self,
+        r: &[f64; SENSORS_PER_FINGER],
+        expected: Option<&[f64; SENSORS_PER_FINGER]>,
+    ) -> Option<[bool; 4]> {
+        let d = self.offset(r, expected)?;
+        Some([
+            -d[0] > self.shift_u,
+            d[0] > self.shift_u,
+            d[1] > self.shift_v,
+            -d[1] > self.shift_v,
+        ])
+    }
+
+    /// A detector with this rule's persistence (feed it [`CentroidRule::unloaded`]).
+    pub fn detector(&self) -> SideDetector {
+        SideDetector::with_persistence([self.persist; 4])
+    }
+}
+
+/// Which rule the rates apply, and against what reference.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Judge {
+    /// Group shares against a centred patch ([`SideRule::unloaded`]).
+    Shares(SideRule),
+    /// Group shares against the full patch at the contact's chart point
+    /// ([`SideRule::unloaded_at`], [`TraceStep::expected`]).
+    SharesAtChart(SideRule),
+    /// Centroid offset from a centred patch's ([`CentroidRule`], c₀ = 0).
+    Centroid(CentroidRule),
+    /// Centroid offset from the full patch's at the contact's chart point.
+    CentroidAtChart(CentroidRule),
+}
+
+impl Judge {
+    fn flags(&self, r: &[f64; SENSORS_PER_FINGER], s: &TraceStep) -> [bool; 4] {
+        match self {
+            Judge::Shares(rule) => rule.unloaded(r),
+            Judge::SharesAtChart(rule) => rule.unloaded_at(r, &s.expected),
+            Judge::Centroid(rule) => rule.unloaded(r, None),
+            Judge::CentroidAtChart(rule) => rule.unloaded(r, Some(&s.expected)),
+        }
+        .unwrap_or([false; 4])
+    }
+
+    fn detector(&self) -> SideDetector {
+        match self {
+            Judge::Shares(rule) | Judge::SharesAtChart(rule) => SideDetector::new(*rule),
+            Judge::Centroid(rule) | Judge::CentroidAtChart(rule) => rule.detector(),
+        }
+    }
+
+    /// Short name ("shares", "shares_at_chart", "centroid", "centroid_at_chart").
+    pub fn name(&self) -> &'static str {
+        match self {
+            Judge::Shares(_) => "shares",
+            Judge::SharesAtChart(_) => "shares_at_chart",
+            Judge::Centroid(_) => "centroid",
+            Judge::CentroidAtChart(_) => "centroid_at_chart",
+        }
     }
 }
 
@@ -579,8 +715,11 @@ pub struct TraceStep {
     pub object: Isometry3<f64>,
     /// The face pressed on (1..=6).
     pub face: usize,
-    /// What a full (unclipped) patch at the contact's chart point would put on the sensors
-    /// (lbf, [`SensorModel::sensor_forces`]): the reference of [`SideRule::unloaded_at`].
+    /// What the plan's contact would put on the sensors (lbf, [`SensorModel::sensor_forces`]):
+    /// the full patch of the fingertip on the unbounded plane of the pressed face, at the chart
+    /// point where the face's inward normal meets the fingertip — the reference of
+    /// [`SideRule::unloaded_at`] and of [`Judge::CentroidAtChart`]. (Not the world's contact
+    /// point, which near an edge moves onto the edge with the clipped patch.)
     pub expected: [f64; SENSORS_PER_FINGER],
 }
 
@@ -698,18 +837,14 @@ pub fn approach_traces(
             let object = world.object_pose();
             let forces = clipped_sensor_forces(&model, &c, &tips[f], &object, a, r_f);
             let q = object.inverse() * Point3::from(c.point);
+            let face = pressed_face(&c.normal, &object).unwrap_or(0);
             trace.steps.push(TraceStep {
                 forces,
                 distance: a - q.coords.dot(&e_o),
                 tip: tips[f],
                 object,
-                face: pressed_face(&c.normal, &object).unwrap_or(0),
-                expected: model.sensor_forces(
-                    c.normal_force,
-                    c.patch_radius,
-                    c.chart[0],
-                    c.chart[1],
-                ),
+                face,
+                expected: plane_patch(&model, &tips[f], &object, face, a, r_f, c.normal_force),
             });
         }
         out.push(trace);
@@ -717,13 +852,46 @@ pub fn approach_traces(
     Ok(out)
 }
 
+/// The sensor forces (lbf) of the full patch the fingertip at `tip` would make on the
+/// unbounded plane of face `face` (the plan's sphere-on-plane contact: the chart point where
+/// the inward normal meets the fingertip, the patch of the sphere's depth below the plane),
+/// normal force `n`; zeros when the fingertip does not reach the plane or `face` is not 1..=6.
+fn plane_patch(
+    model: &SensorModel,
+    tip: &Isometry3<f64>,
+    object: &Isometry3<f64>,
+    face: usize,
+    a: f64,
+    r_f: f64,
+    n: f64,
+) -> [f64; SENSORS_PER_FINGER] {
+    let Some(n_o) = FACE_NORMALS
+        .iter()
+        .find(|(f, _)| *f == face)
+        .map(|(_, n)| Vector3::from(*n))
+    else {
+        return [0.0; SENSORS_PER_FINGER];
+    };
+    let normal = object.rotation * n_o;
+    let centre = tip * Point3::new(-r_f, 0.0, 0.0);
+    let on_face = object * Point3::from(n_o * a);
+    let depth = r_f - (centre - on_face).dot(&normal);
+    if depth.is_nan() || depth <= 0.0 {
+        return [0.0; SENSORS_PER_FINGER];
+    }
+    let d = tip.rotation.inverse() * (-normal);
+    let (u, v) = (d.z.clamp(-1.0, 1.0).asin() * r_f, d.y.atan2(d.x) * r_f);
+    let patch = (2.0 * r_f * depth - depth * depth).max(0.0).sqrt();
+    model.sensor_forces(n, patch, u, v)
+}
+
 /// What the approaches towards one edge gave under the general rule.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SideRates {
     /// The side approached.
     pub toward: EdgeSide,
-    /// The rule.
-    pub rule: SideRule,
+    /// The rule and its reference.
+    pub judge: Judge,
     /// The settings.
     pub config: ApproachConfig,
     /// Approaches whose first call (any side) came while the contact was `near` or farther
@@ -804,7 +972,7 @@ pub fn side_rates_from(
     rule: SideRule,
     config: ApproachConfig,
 ) -> Result<SideRates> {
-    rate_sides(traces, model, rule, config, false)
+    judge_rates(traces, model, Judge::Shares(rule), config)
 }
 
 /// [`side_rates_from`] with each reading judged against the full patch at the contact's chart
@@ -816,22 +984,23 @@ pub fn side_rates_from_expected(
     rule: SideRule,
     config: ApproachConfig,
 ) -> Result<SideRates> {
-    rate_sides(traces, model, rule, config, true)
+    judge_rates(traces, model, Judge::SharesAtChart(rule), config)
 }
 
-fn rate_sides(
+/// Rate any [`Judge`] on simulated approaches with noise σ = `config.noise`, as
+/// [`side_rates_from`].
+pub fn judge_rates(
     traces: &[ApproachTrace],
     model: &SensorModel,
-    rule: SideRule,
+    judge: Judge,
     config: ApproachConfig,
-    expected: bool,
 ) -> Result<SideRates> {
     check_noise(&config)?;
     let toward = traces.first().map_or(EdgeSide::Top, |t| t.toward);
     let mut rng = noise_rng(&config);
     let mut out = SideRates {
         toward,
-        rule,
+        judge,
         config,
         false_positives: 0,
         false_negatives: 0,
@@ -846,16 +1015,11 @@ fn rate_sides(
         sample_fn: (0, 0),
     };
     for t in traces {
-        let mut det = SideDetector::new(rule);
+        let mut det = judge.detector();
         let mut call: Option<(f64, EdgeSide, &TraceStep)> = None;
         for s in &t.steps {
             let r = noisy(model, s, config.noise, &mut rng);
-            let flags = if expected {
-                rule.unloaded_at(&r, &s.expected)
-            } else {
-                rule.unloaded(&r)
-            }
-            .unwrap_or([false; 4]);
+            let flags = judge.flags(&r, s);
             let k = EdgeSide::ALL
                 .iter()
                 .position(|x| *x == t.toward)
@@ -867,12 +1031,7 @@ fn rate_sides(
                 out.sample_fn.1 += 1;
                 out.sample_fn.0 += (!flags[k]) as usize;
             }
-            let called = if expected {
-                det.update_at(&r, &s.expected)
-            } else {
-                det.update(&r)
-            };
-            if let Some(side) = called {
+            if let Some(side) = det.feed(flags) {
                 if call.is_none() {
                     call = Some((s.distance, side, s));
                 }

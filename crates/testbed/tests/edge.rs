@@ -255,3 +255,46 @@ fn tilted_approaches_need_the_chart_reference() {
     assert!(chart.detected >= 7, "{chart:?}");
     assert!(approach_traces(&bench, &ApproachConfig { tilt: 1.0, ..cfg }, EdgeSide::Top).is_err());
 }
+
+#[test]
+fn centroid_rule_on_readings_and_tilted_approaches() {
+    let bench = Bench::cube();
+    let model = SensorModel::new(&bench.sensors).unwrap();
+    let rule = testbed::edge::CentroidRule::default();
+    let volts = |f: [f64; 6]| -> [f64; 6] { std::array::from_fn(|k| model.volts(f[k], 0.0)) };
+    let full = model.sensor_forces(0.6, 0.37, 0.0, 0.0);
+    assert_eq!(rule.unloaded(&volts(full), None), Some([false; 4]));
+    assert_eq!(rule.unloaded(&[0.05; 6], None), None);
+    // Each side emptied on a deep contact (patch 0.46 in; on a shallow one an emptied column
+    // moves the centroid less than `shift_v`): that side unloaded (the centroid pulled away).
+    let deep = model.sensor_forces(0.6, 0.46, 0.0, 0.0);
+    for (k, side) in EdgeSide::ALL.into_iter().enumerate() {
+        let mut r = volts(deep);
+        for &j in side.sensors() {
+            r[j] = 0.0;
+        }
+        let f = rule.unloaded(&r, None).unwrap();
+        assert!(f[k], "{side:?}: {f:?}");
+        assert_eq!(f.iter().filter(|x| **x).count(), 1, "{side:?}: {f:?}");
+    }
+    // Off-centre full patch: unloaded against a centred reference, not against its own.
+    let up = model.sensor_forces(0.6, 0.37, 0.15, 0.0);
+    assert!(rule.unloaded(&volts(up), None).unwrap()[1]);
+    assert_eq!(rule.unloaded(&volts(up), Some(&up)), Some([false; 4]));
+    // Tilted approaches towards a side edge: the right face, none early.
+    let cfg = ApproachConfig {
+        approaches: 4,
+        noise: 0.05,
+        tilt: 5f64.to_radians(),
+        ..ApproachConfig::default()
+    };
+    let traces = approach_traces(&bench, &cfg, EdgeSide::Right).unwrap();
+    let r = testbed::edge::judge_rates(
+        &traces,
+        &model,
+        testbed::edge::Judge::CentroidAtChart(rule),
+        cfg,
+    )
+    .unwrap();
+    assert_eq!(r.detected, 4, "{r:?}");
+}

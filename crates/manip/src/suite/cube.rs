@@ -8,8 +8,8 @@ use crate::report::{Section, Table};
 use crate::suite::testbed::{header, outcome_cells, run, stop_reason};
 use serde_json::json;
 use testbed::edge::{
-    approach_traces, edge_rates, mean_min_max, side_rates_from, ApproachConfig, EdgeRule, EdgeSide,
-    SideRule,
+    approach_traces, edge_rates, judge_rates, mean_min_max, side_rates_from, ApproachConfig,
+    CentroidRule, EdgeRule, EdgeSide, Judge, SideRule,
 };
 use testbed::Bench;
 
@@ -132,6 +132,40 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
         }
         side_text.push(format!("{} edge — {}", side.name(), cells.join("; ")));
     }
+    // Contacts off the grid's centre (fingertips tilted up to 5°, as after rolling), σ 0.05 V:
+    // the centred shares against the centroid offset from the plan's full patch.
+    let mut tilt_text = Vec::new();
+    for side in EdgeSide::ALL {
+        let config = ApproachConfig {
+            approaches,
+            tilt: 5f64.to_radians(),
+            ..ApproachConfig::default()
+        };
+        let traces = approach_traces(&Bench::cube(), &config, side)
+            .map_err(|e| CliError::internal(e.to_string()))?;
+        let mut cells = Vec::new();
+        for judge in [
+            Judge::Shares(side_rule),
+            Judge::CentroidAtChart(CentroidRule::default()),
+        ] {
+            let r = judge_rates(&traces, &model, judge, config)
+                .map_err(|e| CliError::internal(e.to_string()))?;
+            cells.push(format!(
+                "{} {}/{}/{}",
+                judge.name(),
+                r.false_positives,
+                r.false_negatives,
+                r.wrong_direction
+            ));
+            side_rates.push(json!({
+                "edge": side.name(), "judge": judge.name(), "tilt_deg": 5.0,
+                "noise_v": config.noise, "approaches": approaches,
+                "false_positives": r.false_positives, "false_negatives": r.false_negatives,
+                "wrong_direction": r.wrong_direction, "detected": r.detected,
+            }));
+        }
+        tilt_text.push(format!("{}: {}", side.name(), cells.join(", ")));
+    }
     Ok(Section {
         id: "cube".into(),
         title: "The cube: face and edge grasps (Table 6.2) and edge detection (Fig 6.18)".into(),
@@ -174,6 +208,16 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
                 side_rule.persist,
                 side_rule.column_persist,
                 side_text.join(". ")
+            ),
+            format!(
+                "With the contact off the grid's centre (fingertips tilted up to 5°, the contact up \
+                 to 0.12 in off, as after rolling; σ 0.05 V; FP/FN/wrong of {approaches} per \
+                 edge): the centred shares against the centroid offset from the centroid of the \
+                 plan's full patch (CentroidRule: |Δu| > {} in, |Δv| > {} in, {} readings): {}.",
+                CentroidRule::default().shift_u,
+                CentroidRule::default().shift_v,
+                CentroidRule::default().persist,
+                tilt_text.join("; ")
             ),
         ],
         figures: vec![],

@@ -30,6 +30,14 @@
 //! rows only at ≈ 0.06 in), but it carries only 0.3–0.7 V on a face, against ≈ 2.5 V on sensors
 //! 1 and 4: noise empties it too, hence the longer persistence and the `min_pair` floor; on
 //! light contacts (L + R < `min_pair`) a side edge is called only as the contact reaches it.
+//!
+//! Reference: [`SideRule`] takes the grid's centre as the contact's place; a contact moved on
+//! the fingertip (rolling, a tilted fingertip) looks like a lost side. [`SideRule::unloaded_at`]
+//! and [`CentroidRule`] (stated: the force centroid's offset from the centroid of the plan's
+//! full patch beyond 0.05 in along u or 0.08 in along v, 3 readings) take a reference patch
+//! instead; [`Judge`] picks rule and reference for [`judge_rates`]. Measured (tilt ±5°, contact
+//! up to 0.12 in off centre): centred rules give FP in > 50 % of approaches, the centroid rule
+//! against the plan's patch none at σ ≤ 0.05 V (docs/architecture/cube.md).
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};

@@ -983,20 +983,10 @@ pub fn side_rates_from(
     judge_rates(traces, model, Judge::Shares(rule), config)
 }
 
-/// [`side_rates_from`] with each reading judged against the full patch at the contact's chart
-/// point ([`TraceStep::expected`], [`SideRule::unloaded_at`]) instead of a centred one — the
-/// contact's place on the fingertip taken as known (from the plan or the model), not sensed.
-pub fn side_rates_from_expected(
-    traces: &[ApproachTrace],
-    model: &SensorModel,
-    rule: SideRule,
-    config: ApproachConfig,
-) -> Result<SideRates> {
-    judge_rates(traces, model, Judge::SharesAtChart(rule), config)
-}
-
 /// Rate any [`Judge`] on simulated approaches with noise σ = `config.noise`, as
-/// [`side_rates_from`].
+/// [`side_rates_from`] (which is `judge_rates` with [`Judge::Shares`]); e.g.
+/// [`Judge::SharesAtChart`] judges each reading against the plan's full patch
+/// ([`TraceStep::expected`]) — the contact's place on the fingertip taken as known.
 pub fn judge_rates(
     traces: &[ApproachTrace],
     model: &SensorModel,

@@ -8,7 +8,8 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use testbed::edge::{
     approach_traces, edge_rates, edge_rates_from, neighbour_face, pressed_face, side_rates_from,
-    ApproachConfig, EdgeCall, EdgeDetector, EdgeRule, EdgeSide, SideCall, SideDetector, SideRule,
+    ApproachConfig, EdgeCall, EdgeDetector, EdgeRule, EdgeSide, Judge, SideCall, SideDetector,
+    SideRule,
 };
 use testbed::{Bench, SensorModel};
 
@@ -248,8 +249,13 @@ fn tilted_approaches_need_the_chart_reference() {
     };
     let traces = approach_traces(&bench, &cfg, EdgeSide::Top).unwrap();
     let centred = side_rates_from(&traces, &model, SideRule::default(), cfg).unwrap();
-    let chart =
-        testbed::edge::side_rates_from_expected(&traces, &model, SideRule::default(), cfg).unwrap();
+    let chart = testbed::edge::judge_rates(
+        &traces,
+        &model,
+        Judge::SharesAtChart(SideRule::default()),
+        cfg,
+    )
+    .unwrap();
     assert!(centred.false_positives >= 2, "{centred:?}");
     assert_eq!(chart.false_positives, 0, "{chart:?}");
     assert!(chart.detected >= 7, "{chart:?}");

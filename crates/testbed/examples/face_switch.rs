@@ -4,7 +4,7 @@
 //! wrist does not flip (§6.4.4). `cargo run --release -p testbed --example face_switch`.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use testbed::cube::{ik_pruned, reconfigure_to, CubeContact, CubeHand, IkPruning};
+use testbed::cube::{ik_pruned, switch_face, CubeHand, IkPruning};
 use testbed::{Bench, Loop, ProcedureOptions, Sim};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -49,33 +49,47 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let hand = CubeHand::from_grasp(&sim)?;
     let cur = hand.contact(&sim, 2, &[0.0; 5])?;
     println!(
-        "start: face {} state {:.3?}, contact active {}",
+        "start: face {} state {:.3?}, contact active {} N = {:.2} lbf",
         cur.face,
         cur.state,
-        sim.world.contacts()[2].active
+        sim.world.contacts()[2].active,
+        sim.world.contacts()[2].normal_force
     );
-    // Target on the top face, 1 in in from the edge with face 2, same lateral place.
-    let target = CubeContact {
-        face: 5,
-        state: [
-            cur.state[0],
-            cur.state[1],
-            -a + 1.0,
-            cur.state[3],
-            cur.state[4],
-        ],
-    };
-    let r = match reconfigure_to(&mut sim, &hand, 2, cur, target, Loop::Closed) {
+    // Target on the top face, 0.8 in in from the edge with face 2, same lateral place (face 5's
+    // u runs along −x, away from face 2's edge at u = −a).
+    let r = match switch_face(
+        &mut sim,
+        &hand,
+        2,
+        cur,
+        5,
+        [-a + 0.8, cur.state[3]],
+        Loop::Closed,
+    ) {
         Ok(r) => r,
         Err(e) => {
+            for ev in sim.log.events.iter().rev().take(6).rev() {
+                println!("  {ev}");
+            }
             println!("face switch failed: {e}");
             return Ok(());
         }
     };
     let c = sim.world.contacts()[2];
+    let end = hand.contact(&sim, 2, &[0.0; 5])?;
     println!(
-        "switched {:?}, edge rule {:?}, IK prunes {}, steering error {:.2e}, contact active {} N = {:.2} lbf, normal {:.3?}, dropped {}",
-        r.switched, r.edge_call, r.pruned, r.error, c.active, c.normal_force, c.normal.as_slice(), sim.world.dropped()
+        "switched {:?}, edge rule {:?} (called at {:?} in from the edge), IK prunes {}, refined {}, max joint step {:.2}°, interpolation deviation {:.4} in, pre-turn {:?}°, margin {:?}°, steering error {:.2e}",
+        r.switched, r.edge_call, r.edge_called_at, r.pruned, r.refined, r.max_step.to_degrees(), r.interp_deviation,
+        r.pre_turn.map(|t| t.map(f64::to_degrees)), r.turn_margin.map(f64::to_degrees), r.error
+    );
+    println!(
+        "end: face {} state {:.3?}; contact active {} N = {:.2} lbf, normal {:.3?}, dropped {}",
+        end.face,
+        end.state,
+        c.active,
+        c.normal_force,
+        c.normal.as_slice(),
+        sim.world.dropped()
     );
     Ok(())
 }

@@ -47,16 +47,24 @@ pub fn face_contact_frame(bench: &Bench, centre_o: &Vector3<f64>) -> Option<Isom
 
 /// IK branch pruning for face switching (§6.4.4): a solution is refused when a wrist joint
 /// (4, 5, 6) would move more than `max_wrist_step` or any other joint more than `max_step`
-/// from the previous point, or when θ5 changes sign away from the wrist singularity (the
-/// "flip" (θ4 + π, −θ5, θ6 + π) that reaches the same pose).
+/// from the previous point, or when it is the other wrist branch: (θ4 + π, π − θ5, θ6 + π)
+/// reaches the same pose, and in this model's zero (screw::puma) axes 4 and 6 line up at
+/// |θ5| = 90°, so the branch is the sign of cos θ5 and a change of that sign away from the
+/// singularity is the "flip". θ5 crossing 0 is a regular motion (finger across the forearm).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkPruning {
     /// Largest wrist joint change between path points, rad.
     pub max_wrist_step: f64,
     /// Largest change of joints 1–3 between path points, rad.
     pub max_step: f64,
-    /// |θ5| below which a sign change is not a flip (near the singularity), rad.
+    /// ||θ5| − 90°| below which a branch change is not a flip (near the singularity), rad.
     pub singular_band: f64,
+    /// A path segment whose largest joint change exceeds this is sampled finer (halved, up to
+    /// 6 times) so every executed joint step stays small, rad.
+    pub refine_above: f64,
+    /// Face switching: the turn about the edge is planned to keep ||θ5| − 90°| at least this
+    /// large (away from the wrist singularity), rad.
+    pub turn_margin: f64,
 }
 
 impl Default for IkPruning {
@@ -65,8 +73,15 @@ impl Default for IkPruning {
             max_wrist_step: 25f64.to_radians(),
             max_step: 10f64.to_radians(),
             singular_band: 3f64.to_radians(),
+            refine_above: 3f64.to_radians(),
+            turn_margin: 15f64.to_radians(),
         }
     }
+}
+
+/// Distance of a solution's wrist from the singularity, ||θ5| − 90°| (rad; screw::puma's zero).
+pub fn wrist_margin(q: &[f64; 6]) -> f64 {
+    (q[4].abs() - std::f64::consts::FRAC_PI_2).abs()
 }
 
 /// IK of arm `i` at `g_pf` (palm) near `near`, with the pruning: the admitted solution closest
@@ -89,15 +104,16 @@ pub fn ik_pruned(
         })?;
     let admitted = arm.puma().limits.filter(&sols);
     let plain = screw::puma::choose_closest(&admitted, near);
+    let branch = |q: &[f64; 6]| std::f64::consts::FRAC_PI_2 - q[4].abs();
     let kept: Vec<[f64; 6]> = admitted
         .iter()
         .map(|q| screw::puma::unwrap_near(q, near))
         .filter(|q| {
             let wrist_ok = (3..6).all(|j| (q[j] - near[j]).abs() <= prune.max_wrist_step);
             let arm_ok = (0..3).all(|j| (q[j] - near[j]).abs() <= prune.max_step);
-            let flip = q[4].signum() != near[4].signum()
-                && near[4].abs() > prune.singular_band
-                && q[4].abs() > prune.singular_band;
+            let flip = branch(q).signum() != branch(near).signum()
+                && wrist_margin(near) > prune.singular_band
+                && wrist_margin(q) > prune.singular_band;
             wrist_ok && arm_ok && !flip
         })
         .collect();
@@ -108,15 +124,42 @@ pub fn ik_pruned(
         (Some(_), None) => 1,
         _ => 0,
     };
-    chosen
-        .map(|q| (q, pruned))
-        .ok_or_else(|| TestbedError::Kinematics {
-            arm: i,
-            message: format!(
-                "no IK solution without a wrist flip or a jump ({} admitted, all pruned)",
+    chosen.map(|q| (q, pruned)).ok_or_else(|| {
+        // Say which limit or rule refused what (§6.4.4: the wrist is the interesting part).
+        let why = if admitted.is_empty() {
+            let lim = arm.puma().limits;
+            let out: Vec<String> = sols
+                .as_slice()
+                .iter()
+                .map(|q| {
+                    let bad: Vec<String> = (0..6)
+                        .filter(|&j| {
+                            // no θ + 2πk inside [lower, upper]
+                            let (lo, hi) = (lim.lower[j], lim.upper[j]);
+                            let t = lo + (q[j] - lo).rem_euclid(std::f64::consts::TAU);
+                            t > hi
+                        })
+                        .map(|j| format!("θ{} = {:.0}°", j + 1, q[j].to_degrees()))
+                        .collect();
+                    bad.join(" ")
+                })
+                .collect();
+            format!(
+                "{} solutions, none within the joint limits ({})",
+                sols.n,
+                out.join("; ")
+            )
+        } else {
+            format!(
+                "{} within the limits, all pruned (a wrist flip or a jump)",
                 admitted.len()
-            ),
-        })
+            )
+        };
+        TestbedError::Kinematics {
+            arm: i,
+            message: format!("no admissible IK solution: {why}"),
+        }
+    })
 }
 
 /// One finger on the cube: the sphere-on-plane model of its contact (§5.8: a sphere fingertip on
@@ -355,6 +398,40 @@ pub struct CubeReconfig {
     pub overshoot: f64,
     /// Closed loop: the edge rule's call before a switch.
     pub edge_call: Option<EdgeCall>,
+    /// Largest change of any joint between consecutive commanded path points, rad.
+    pub max_step: f64,
+    /// Largest distance of the fingertip under linear joint interpolation from the midpoint of
+    /// consecutive path points' fingertips (FK at the joint midpoints), in.
+    pub interp_deviation: f64,
+    /// Path segments sampled finer because a joint step was large.
+    pub refined: usize,
+    /// Face switch: the fingertip rotation chosen before the turn, about the in-face axis
+    /// towards the edge and about the edge, rad ([0, 0]: the plain roll to the edge).
+    pub pre_turn: Option<[f64; 2]>,
+    /// Face switch: the smallest ||θ5| − 90°| planned for the turn, rad.
+    pub turn_margin: Option<f64>,
+    /// Closed loop: distance of the true contact from the geometric edge when the edge rule
+    /// first called Edge (2 consecutive readings) on the roll to the edge, in; None: never.
+    pub edge_called_at: Option<f64>,
+}
+
+impl CubeReconfig {
+    fn new() -> Self {
+        Self {
+            commands: (0, 0),
+            error: 0.0,
+            switched: None,
+            pruned: 0,
+            overshoot: 0.0,
+            edge_call: None,
+            max_step: 0.0,
+            interp_deviation: 0.0,
+            refined: 0,
+            pre_turn: None,
+            turn_margin: None,
+            edge_called_at: None,
+        }
+    }
 }
 
 /// Joint path of arm `i` through fingertip poses, by pruned IK from its current joints.
@@ -363,15 +440,89 @@ fn path_through(
     hand: &CubeHand,
     i: usize,
     poses: &[Isometry3<f64>],
-    pruned: &mut usize,
+    out: &mut CubeReconfig,
 ) -> Result<Vec<[f64; 6]>> {
     let arm = sim.arms.arm(i)?;
-    let mut q = arm.joints();
-    let mut out = vec![q];
+    track(arm, i, &arm.joints(), poses, &hand.prune, out)
+}
+
+/// Pruned IK along `poses` from joints `q0` (§6.4.4). A segment whose largest joint change
+/// would exceed `refine_above` (or that has no admissible solution at its end) is sampled
+/// finer: the fingertip pose interpolated (position linearly, orientation by slerp) in 2, 4, …,
+/// 64 pieces, so near the wrist singularity θ4 and θ6 move in small steps with the fingertip
+/// on its path. Records the largest joint step and the FK check of the joint interpolation.
+fn track(
+    arm: &Arm,
+    i: usize,
+    q0: &[f64; 6],
+    poses: &[Isometry3<f64>],
+    prune: &IkPruning,
+    out: &mut CubeReconfig,
+) -> Result<Vec<[f64; 6]>> {
+    let step = |a: &[f64; 6], b: &[f64; 6]| (0..6).map(|j| (a[j] - b[j]).abs()).fold(0.0, f64::max);
+    let mut q = *q0;
+    let mut g_prev = arm.fingertip_at(q0);
+    let mut path = vec![q];
     for (k, g) in poses.iter().enumerate() {
-        let (qn, p) = ik_pruned(arm, i, g, &q, &hand.prune).map_err(|e| {
+        let mut last_err = None;
+        let mut done = false;
+        for depth in 0..=6u32 {
+            let m = 1usize << depth;
+            let mut qq = q;
+            let mut seg = Vec::with_capacity(m);
+            let mut pr = 0;
+            let mut ok = true;
+            for s in 1..=m {
+                let t = s as f64 / m as f64;
+                let gs = Isometry3::from_parts(
+                    Translation3::from(g_prev.translation.vector.lerp(&g.translation.vector, t)),
+                    g_prev.rotation.slerp(&g.rotation, t),
+                );
+                match ik_pruned(arm, i, &gs, &qq, prune) {
+                    Ok((qn, p)) => {
+                        seg.push(qn);
+                        pr += p;
+                        qq = qn;
+                    }
+                    Err(e) => {
+                        last_err = Some(e);
+                        ok = false;
+                        break;
+                    }
+                }
+            }
+            if !ok {
+                continue;
+            }
+            let mut prev = q;
+            let big = seg.iter().any(|x| {
+                let b = step(&prev, x) > prune.refine_above;
+                prev = *x;
+                b
+            });
+            if big && depth < 6 {
+                continue;
+            }
+            out.refined += usize::from(depth > 0);
+            out.pruned += pr;
+            for x in seg {
+                out.max_step = out.max_step.max(step(&q, &x));
+                let mid: [f64; 6] = std::array::from_fn(|j| 0.5 * (q[j] + x[j]));
+                let chord = 0.5
+                    * (arm.fingertip_at(&q).translation.vector
+                        + arm.fingertip_at(&x).translation.vector);
+                let dev = (arm.fingertip_at(&mid).translation.vector - chord).norm();
+                out.interp_deviation = out.interp_deviation.max(dev);
+                path.push(x);
+                q = x;
+            }
+            done = true;
+            break;
+        }
+        if !done {
             let local = arm.station().inverse() * g;
-            perr(
+            let e = last_err.map(|e| e.to_string()).unwrap_or_default();
+            return Err(perr(
                 "cube path",
                 format!(
                     "robot {} at point {k} of {} (fingertip at {:.2?} in the station frame, turned {:.0}°): {e}",
@@ -380,13 +531,174 @@ fn path_through(
                     local.translation.vector.as_slice(),
                     local.rotation.angle().to_degrees()
                 ),
-            )
-        })?;
-        *pruned += p;
-        out.push(qn);
-        q = qn;
+            ));
+        }
+        g_prev = *g;
     }
-    Ok(out)
+    Ok(path)
+}
+
+/// The turn about the edge between faces `from` and `to` (face switching, §5.9, §6.3.2) for
+/// a fingertip now at `g` (palm): the fingertip rotated about the edge line, in 2° steps, until
+/// the direction from the edge to its centre is face `to`'s normal (the contact normal turned
+/// by the fold; a sphere pivoting about its contact point does not slip).
+fn turn_poses(
+    sim: &Sim,
+    hand: &CubeHand,
+    from: usize,
+    to: usize,
+    g: &Isometry3<f64>,
+) -> Result<Vec<Isometry3<f64>>> {
+    let (_, axis, _) = CubeNet::fold(from, to).map_err(|e| perr("face switch", e))?;
+    let g_of = sim.object_believed.inverse() * g * Isometry3::translation(-hand.r_f, 0.0, 0.0);
+    let c = g_of.translation.vector;
+    let a = hand.net.half();
+    let n_from = CubeNet::normal(from).map_err(|e| perr("face switch", e))?;
+    let n_to = CubeNet::normal(to).map_err(|e| perr("face switch", e))?;
+    let e = n_from * a + n_to * a + axis * axis.dot(&c);
+    let w = (c - e).normalize();
+    let turn_axis = w.cross(&n_to);
+    let beta = w.angle(&n_to);
+    let mut poses = Vec::new();
+    if let Some(ax) = Unit::try_new(turn_axis, 1e-9) {
+        let m = ((beta / 2f64.to_radians()).ceil() as usize).max(1);
+        for k in 1..=m {
+            let r = UnitQuaternion::from_axis_angle(&ax, beta * k as f64 / m as f64);
+            let about = Isometry3::from_parts(Translation3::from(e - r * e), r);
+            poses.push(
+                sim.object_believed * about * g_of * Isometry3::translation(hand.r_f, 0.0, 0.0),
+            );
+        }
+    }
+    Ok(poses)
+}
+
+/// Finger `i` rolling straight without slip on face `face` from the fingertip pose `g` (palm)
+/// to the contact point `point` (face-local u, v): Eq 5.2 with a constant input — the centre
+/// moves parallel to the face, the finger turns about n × d by the distance over the rolling
+/// radius (n the face's outward normal, d the direction). Poses every `path_step`.
+fn straight_roll(
+    sim: &Sim,
+    hand: &CubeHand,
+    i: usize,
+    face: usize,
+    g: &Isometry3<f64>,
+    point: [f64; 2],
+) -> Result<Vec<Isometry3<f64>>> {
+    let f = hand.finger(i)?;
+    let frame = hand
+        .net
+        .face_frame(face)
+        .map_err(|e| perr("straight roll", e))?;
+    let to_o = frame * Point3::new(point[0], point[1], 0.0);
+    let n_o = CubeNet::normal(face).map_err(|e| perr("straight roll", e))?;
+    let c_o = sim.object_believed.inverse() * (g * Point3::new(-hand.r_f, 0.0, 0.0));
+    let at_o = c_o - n_o * n_o.dot(&(c_o - Point3::from(n_o * hand.net.half())));
+    let d_o = to_o - at_o;
+    let len = d_o.norm();
+    let rot = sim.object_believed.rotation;
+    let (Some(dir), Some(ax)) = (
+        Unit::try_new(rot * d_o, 1e-9),
+        Unit::try_new(rot * n_o.cross(&d_o), 1e-9),
+    ) else {
+        return Ok(Vec::new());
+    };
+    let c = g * Point3::new(-hand.r_f, 0.0, 0.0);
+    let m = ((len / sim.options.path_step).ceil() as usize).max(1);
+    Ok((1..=m)
+        .map(|k| {
+            let s = len * k as f64 / m as f64;
+            let r = UnitQuaternion::from_axis_angle(&ax, s / f.r_roll);
+            let about = Isometry3::from_parts(Translation3::from(c.coords - r * c.coords), r);
+            Isometry3::translation(dir.x * s, dir.y * s, dir.z * s) * about * g
+        })
+        .collect())
+}
+
+/// Choose the wrist's way through a face switch before the turn (§6.4.4). The turn pivots
+/// the finger 90° about the edge; if the finger's axis sweeps past the forearm's (axes 4 and
+/// 6 in line, |θ5| = 90°), θ4 and θ6 swing by up to 180° there and the wrist runs into joint
+/// 4's limit (the §6.3.2 switch with the finger square to face 2: ||θ5| − 90°| falls to 7°,
+/// θ4 swings 155° and stops at its −170° limit 71° into the turn). The fingertip's contact
+/// point is therefore chosen on the current face before the edge: the pose `g_edge` rotated
+/// about the fingertip centre (the contact on the face unchanged, the contact on the fingertip
+/// moved) by a yaw about the in-face axis towards the edge and a pitch about the edge, the
+/// smallest rotation (10° grid, ≤ 50°) whose whole turn tracks with pruned IK and keeps
+/// ||θ5| − 90°| ≥ `turn_margin`; else the feasible one with the largest margin. With a goal
+/// `point` on face `to` the straight roll there after the turn ([`straight_roll`]) must track
+/// too. Returns the pose, (yaw, pitch) and the margin.
+fn plan_pre_turn(
+    sim: &Sim,
+    hand: &CubeHand,
+    i: usize,
+    (from, to): (usize, usize),
+    g_edge: &Isometry3<f64>,
+    point: Option<[f64; 2]>,
+) -> Result<(Isometry3<f64>, [f64; 2], f64)> {
+    let arm = sim.arms.arm(i)?;
+    let (_, axis, _) = CubeNet::fold(from, to).map_err(|e| perr("face switch", e))?;
+    let n_to = CubeNet::normal(to).map_err(|e| perr("face switch", e))?;
+    let rot = sim.object_believed.rotation;
+    let (yaw_axis, pitch_axis) = (
+        Unit::new_normalize(rot * n_to),
+        Unit::new_normalize(rot * axis),
+    );
+    let centre = g_edge * Point3::new(-hand.r_f, 0.0, 0.0);
+    let mut cands: Vec<[f64; 2]> = Vec::new();
+    for y in -5i32..=5 {
+        for p in -5i32..=5 {
+            cands.push([
+                f64::from(y * 10).to_radians(),
+                f64::from(p * 10).to_radians(),
+            ]);
+        }
+    }
+    cands.sort_by(|a, b| a[0].hypot(a[1]).total_cmp(&b[0].hypot(b[1])));
+    let mut best: Option<(Isometry3<f64>, [f64; 2], f64)> = None;
+    for c in cands {
+        let r = UnitQuaternion::from_axis_angle(&yaw_axis, c[0])
+            * UnitQuaternion::from_axis_angle(&pitch_axis, c[1]);
+        let about = Isometry3::from_parts(Translation3::from(centre.coords - r * centre.coords), r);
+        let g = about * g_edge;
+        // The arm's branch at the edge: the solution closest to where it is now.
+        let local = arm.station().inverse() * g;
+        let Ok(sols) = arm.puma().ik(&screw::Rigid::from_isometry(&local)) else {
+            continue;
+        };
+        let Some(q0) = screw::puma::choose_closest(&arm.puma().limits.filter(&sols), &arm.joints())
+        else {
+            continue;
+        };
+        let Ok(mut poses) = turn_poses(sim, hand, from, to, &g) else {
+            continue;
+        };
+        if let (Some(p), Some(end)) = (point, poses.last().copied()) {
+            let Ok(more) = straight_roll(sim, hand, i, to, &end, p) else {
+                continue;
+            };
+            poses.extend(more);
+        }
+        let mut scratch = CubeReconfig::new();
+        let Ok(path) = track(arm, i, &q0, &poses, &hand.prune, &mut scratch) else {
+            continue;
+        };
+        let margin = path.iter().map(wrist_margin).fold(f64::INFINITY, f64::min);
+        if margin >= hand.prune.turn_margin {
+            return Ok((g, c, margin));
+        }
+        if best.as_ref().map_or(true, |b| margin > b.2) {
+            best = Some((g, c, margin));
+        }
+    }
+    best.ok_or_else(|| {
+        perr(
+            "face switch",
+            format!(
+                "robot {}: no fingertip orientation at the edge (yaw, pitch ≤ 50°) lets it turn from face {from} to face {to} within its joint limits",
+                i + 1
+            ),
+        )
+    })
 }
 
 /// Reconfigure finger `i` to its home on the cube (module doc), the cube held still by the
@@ -441,7 +753,9 @@ pub fn reconfigure_cube_finger(
 
 /// Roll finger `i` from its contact `cur` to `home` (any face adjacent to `cur.face` or the same
 /// face): on another face, roll to the shared edge, turn the contact normal about the edge onto
-/// the new face (§5.9, §6.3.2) and roll on there; pruned IK throughout (§6.4.4).
+/// the new face (§5.9, §6.3.2) and roll on there; pruned IK throughout (§6.4.4), the fingertip's
+/// contact point at the edge chosen so that the turn keeps the wrist away from its singularity
+/// (`plan_pre_turn`).
 pub fn reconfigure_to(
     sim: &mut Sim,
     hand: &CubeHand,
@@ -450,23 +764,51 @@ pub fn reconfigure_to(
     home: CubeContact,
     lp: Loop,
 ) -> Result<CubeReconfig> {
-    let mut out = CubeReconfig {
-        commands: (0, 0),
-        error: 0.0,
-        switched: None,
-        pruned: 0,
-        overshoot: 0.0,
-        edge_call: None,
-    };
+    reconfigure_via(sim, hand, i, cur, home.face, Leg::State(home.state), lp)
+}
+
+/// Face switching as in §6.3.2: finger `i` rolls from `cur` to the edge its face shares with
+/// face `to`, turns about the edge onto `to` and rolls straight on to the point `point`
+/// (face-local u, v on `to`; [`straight_roll`]'s end is the goal of a SUPCI leg). On the new
+/// face the net's g1, g2 flows are the real face's e_v, e_u: +y and −x on the top face 5.
+pub fn switch_face(
+    sim: &mut Sim,
+    hand: &CubeHand,
+    i: usize,
+    cur: CubeContact,
+    to: usize,
+    point: [f64; 2],
+    lp: Loop,
+) -> Result<CubeReconfig> {
+    reconfigure_via(sim, hand, i, cur, to, Leg::Point(point), lp)
+}
+
+/// The goal of the last leg of a reconfiguration.
+#[derive(Debug, Clone, Copy)]
+enum Leg {
+    /// A full state on the goal face.
+    State([f64; 5]),
+    /// A contact point on the goal face, the orientation kept.
+    Point([f64; 2]),
+}
+
+fn reconfigure_via(
+    sim: &mut Sim,
+    hand: &CubeHand,
+    i: usize,
+    cur: CubeContact,
+    to: usize,
+    leg: Leg,
+    lp: Loop,
+) -> Result<CubeReconfig> {
+    let mut out = CubeReconfig::new();
     let mut state = cur.state;
     let mut face = cur.face;
-    if home.face != cur.face {
+    if to != cur.face {
         // Leg 1: roll to the shared edge on the current face (the home clamped to this face).
-        let (_, axis, _) =
-            CubeNet::fold(cur.face, home.face).map_err(|e| perr("face switch", e))?;
         let edge_goal = {
             let a = hand.net.half();
-            let n_to = CubeNet::normal(home.face).map_err(|e| perr("face switch", e))?;
+            let n_to = CubeNet::normal(to).map_err(|e| perr("face switch", e))?;
             let (e_u, e_v) =
                 CubeNet::rolling_directions(cur.face).map_err(|e| perr("face switch", e))?;
             let (du, dv) = (n_to.dot(&e_u), n_to.dot(&e_v));
@@ -481,77 +823,89 @@ pub fn reconfigure_to(
             // Keep the orientation the home asks for (on the current face) where the current
             // face's chart has it; else (e.g. a finger that will point down onto the top face)
             // keep the current orientation and only roll to the edge (§6.3.2).
-            let h = hand
-                .pose(sim, i, home.face, &home.state)
-                .and_then(|g_home| hand.state_on(sim, i, cur.face, &g_home, &state))
-                .unwrap_or(state);
+            let h = match leg {
+                Leg::State(s) => hand
+                    .pose(sim, i, to, &s)
+                    .and_then(|g_home| hand.state_on(sim, i, cur.face, &g_home, &state))
+                    .unwrap_or(state),
+                Leg::Point(_) => state,
+            };
             [h[0], h[1], g[2], g[3], h[4]]
         };
-        let (c, e, o) = roll(sim, hand, i, face, &state, &edge_goal, &mut out.pruned)?;
-        out.commands.0 += c.0;
-        out.commands.1 += c.1;
-        out.error = out.error.max(e);
-        out.overshoot = out.overshoot.max(o);
+        // The contact point on the fingertip at the edge, chosen for the turn (§6.4.4).
+        let g_keep = hand.pose(sim, i, face, &edge_goal)?;
+        let point = match leg {
+            Leg::Point(p) => Some(p),
+            Leg::State(_) => None,
+        };
+        let (g_pre, turn, margin) = plan_pre_turn(sim, hand, i, (face, to), &g_keep, point)?;
+        let edge_goal = hand.state_on(sim, i, face, &g_pre, &edge_goal)?;
+        out.pre_turn = Some(turn);
+        out.turn_margin = Some(margin);
+        sim.log.events.push(format!(
+            "cube: face switch finger {} {face} → {to}: fingertip turned {:.0}° (yaw) / {:.0}° (pitch) before the edge, turn margin ||θ5| − 90°| ≥ {:.1}°",
+            i + 1,
+            turn[0].to_degrees(),
+            turn[1].to_degrees(),
+            margin.to_degrees()
+        ));
+        let watch = (lp == Loop::Closed).then_some(to);
+        roll(sim, hand, i, face, &state, &edge_goal, &mut out, watch)?;
         if sim.world.dropped() {
             return Ok(out);
         }
         if lp == Loop::Closed {
-            let cnt = sim.world.contacts()[i];
-            let tip = sim.arms.arm(i)?.fingertip();
-            let model = sim.sensors.model().clone();
-            let forces = clipped_sensor_forces(
-                &model,
-                &cnt,
-                &tip,
-                &sim.world.object_pose(),
-                hand.net.half(),
-                hand.r_f,
-            );
-            let r: [f64; 6] = std::array::from_fn(|k| model.volts(forces[k], 0.0));
-            out.edge_call = Some(edge_call_any_side(&hand.rule, &r));
+            out.edge_call = Some(edge_call_any_side(&hand.rule, &edge_reading(sim, hand, i)?));
         }
         // Leg 2: turn about the edge (the contact normal rotated onto the new face).
         let g = sim.arms.arm(i)?.believed_fingertip();
-        let g_of = sim.object_believed.inverse() * g * Isometry3::translation(-hand.r_f, 0.0, 0.0);
-        let c = g_of.translation.vector;
-        let a = hand.net.half();
-        let n_from = CubeNet::normal(cur.face).map_err(|e| perr("face switch", e))?;
-        let n_to = CubeNet::normal(home.face).map_err(|e| perr("face switch", e))?;
-        let e = n_from * a + n_to * a + axis * axis.dot(&c);
-        let w = (c - e).normalize();
-        let turn_axis = w.cross(&n_to);
-        let beta = w.angle(&n_to);
-        let mut poses = Vec::new();
-        if let Some(ax) = Unit::try_new(turn_axis, 1e-9) {
-            let m = ((beta / 2f64.to_radians()).ceil() as usize).max(1);
-            for k in 1..=m {
-                let r = UnitQuaternion::from_axis_angle(&ax, beta * k as f64 / m as f64);
-                let about = Isometry3::from_parts(Translation3::from(e - r * e), r);
-                poses.push(
-                    sim.object_believed * about * g_of * Isometry3::translation(hand.r_f, 0.0, 0.0),
-                );
-            }
-        }
-        let path = path_through(sim, hand, i, &poses, &mut out.pruned)?;
+        let poses = turn_poses(sim, hand, cur.face, to, &g)?;
+        let path = path_through(sim, hand, i, &poses, &mut out)?;
         let mut paths: Paths = vec![None; sim.arms.len()];
         paths[i] = Some(path);
         let (b, af) = sim.execute(&format!("face switch finger {}", i + 1), &paths)?;
         out.commands.0 += b;
         out.commands.1 += af;
-        out.switched = Some((cur.face, home.face));
-        face = home.face;
+        out.switched = Some((cur.face, to));
+        face = to;
         let g = sim.arms.arm(i)?.believed_fingertip();
         state = hand.state_on(sim, i, face, &g, &state)?;
         if sim.world.dropped() {
             return Ok(out);
         }
     }
-    let (c, e, o) = roll(sim, hand, i, face, &state, &home.state, &mut out.pruned)?;
-    out.commands.0 += c.0;
-    out.commands.1 += c.1;
-    out.error = out.error.max(e);
-    out.overshoot = out.overshoot.max(o);
+    match leg {
+        Leg::State(s) => roll(sim, hand, i, face, &state, &s, &mut out, None)?,
+        // The straight roll, from where the turn really ended (one flow of Eq 5.2, no brackets).
+        Leg::Point(p) => {
+            let g = sim.arms.arm(i)?.believed_fingertip();
+            let poses = straight_roll(sim, hand, i, face, &g, p)?;
+            let path = path_through(sim, hand, i, &poses, &mut out)?;
+            let mut paths: Paths = vec![None; sim.arms.len()];
+            paths[i] = Some(path);
+            let (b, af) = sim.execute(&format!("cube roll finger {}", i + 1), &paths)?;
+            out.commands.0 += b;
+            out.commands.1 += af;
+        }
+    }
     Ok(out)
+}
+
+/// Noise-free readings (V) of finger `i`'s sensors now, the patch clipped to the face it
+/// presses on (`edge::clipped_sensor_forces`).
+fn edge_reading(sim: &Sim, hand: &CubeHand, i: usize) -> Result<[f64; 6]> {
+    let cnt = sim.world.contacts()[i];
+    let tip = sim.arms.arm(i)?.fingertip();
+    let model = sim.sensors.model();
+    let forces = clipped_sensor_forces(
+        model,
+        &cnt,
+        &tip,
+        &sim.world.object_pose(),
+        hand.net.half(),
+        hand.r_f,
+    );
+    Ok(std::array::from_fn(|k| model.volts(forces[k], 0.0)))
 }
 
 /// The edge rule on any side of the sensor grid: the stated rule (top sensors 1, 2, 6) and the
@@ -577,8 +931,12 @@ pub fn edge_call_any_side(rule: &EdgeRule, r: &[f64; 6]) -> EdgeCall {
     EdgeCall::Face
 }
 
-/// One rolling leg on `face` from `from` to `to`: SUPCI plan, RK4 samples, pruned IK, execute.
-/// Returns (commands, steering error, overshoot beyond the face's edges).
+/// One rolling leg on `face` from `from` to `to`: SUPCI plan, RK4 samples, pruned IK, execute;
+/// the commands, steering error and overshoot beyond the face's edges are added to `out`.
+/// `watch = Some(f)`: execute point by point and run the edge rule on each reading; the first
+/// call (persisting `rule.persist` readings) records the true contact's distance from the edge
+/// with face `f`.
+#[allow(clippy::too_many_arguments)]
 fn roll(
     sim: &mut Sim,
     hand: &CubeHand,
@@ -586,8 +944,9 @@ fn roll(
     face: usize,
     from: &[f64; 5],
     to: &[f64; 5],
-    pruned: &mut usize,
-) -> Result<((usize, usize), f64, f64)> {
+    out: &mut CubeReconfig,
+    watch: Option<usize>,
+) -> Result<()> {
     let finger = hand.finger(i)?;
     let sys =
         contact::rolling::sphere_plane_system(finger.r_roll).map_err(|e| perr("cube roll", e))?;
@@ -619,11 +978,42 @@ fn roll(
     .into_iter()
     .map(|(_, g)| g)
     .collect();
-    let path = path_through(sim, hand, i, &poses, pruned)?;
-    let mut paths: Paths = vec![None; sim.arms.len()];
-    paths[i] = Some(path);
-    let c = sim.execute(&format!("cube reconfigure finger {}", i + 1), &paths)?;
-    Ok((c, report.error, overshoot))
+    let path = path_through(sim, hand, i, &poses, out)?;
+    let phase = format!("cube reconfigure finger {}", i + 1);
+    let c = match watch {
+        None => {
+            let mut paths: Paths = vec![None; sim.arms.len()];
+            paths[i] = Some(path);
+            sim.execute(&phase, &paths)?
+        }
+        Some(to_face) => {
+            let n_to = CubeNet::normal(to_face).map_err(|e| perr("cube roll", e))?;
+            let mut run = 0;
+            let mut c = (0, 0);
+            for w in path.windows(2) {
+                let mut paths: Paths = vec![None; sim.arms.len()];
+                paths[i] = Some(w.to_vec());
+                let (b, a) = sim.execute(&phase, &paths)?;
+                c = (c.0 + b, c.1 + a);
+                if sim.world.dropped() {
+                    break;
+                }
+                let call = edge_call_any_side(&hand.rule, &edge_reading(sim, hand, i)?);
+                run = if call == EdgeCall::Edge { run + 1 } else { 0 };
+                if run >= hand.rule.persist.max(1) && out.edge_called_at.is_none() {
+                    let p = sim.world.object_pose().inverse()
+                        * Point3::from(sim.world.contacts()[i].point);
+                    out.edge_called_at = Some(half - n_to.dot(&p.coords));
+                }
+            }
+            c
+        }
+    };
+    out.commands.0 += c.0;
+    out.commands.1 += c.1;
+    out.error = out.error.max(report.error);
+    out.overshoot = out.overshoot.max(overshoot);
+    Ok(())
 }
 
 /// Reconfigurable rotation of the cube (Fig 5.29 on the cube): repeat {fixed-point rotation by

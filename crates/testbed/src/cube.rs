@@ -23,7 +23,7 @@ use crate::bench::{Bench, ObjectKind};
 use crate::edge::{clipped_sensor_forces, EdgeCall, EdgeRule};
 use crate::error::{Result, TestbedError};
 use crate::log::ProcedureRecord;
-use crate::procedures::{fit_psi, flow_states, thinned_poses, Loop, Paths, Sim};
+use crate::procedures::{fit_psi, flow_states, rk4, thinned_poses, Loop, Paths, Sim};
 
 fn perr(procedure: &str, e: impl std::fmt::Display) -> TestbedError {
     TestbedError::Procedure {
@@ -74,7 +74,7 @@ impl Default for IkPruning {
             max_step: 10f64.to_radians(),
             singular_band: 3f64.to_radians(),
             refine_above: 3f64.to_radians(),
-            turn_margin: 15f64.to_radians(),
+            turn_margin: 25f64.to_radians(),
         }
     }
 }
@@ -623,9 +623,9 @@ fn straight_roll(
 /// point is therefore chosen on the current face before the edge: the pose `g_edge` rotated
 /// about the fingertip centre (the contact on the face unchanged, the contact on the fingertip
 /// moved) by a yaw about the in-face axis towards the edge and a pitch about the edge, the
-/// smallest rotation (10° grid, ≤ 50°) whose whole turn tracks with pruned IK and keeps
-/// ||θ5| − 90°| ≥ `turn_margin`; else the feasible one with the largest margin. With a goal
-/// `point` on face `to` the straight roll there after the turn ([`straight_roll`]) must track
+/// smallest rotation (10° grid, ≤ 50°) whose whole turn tracks with pruned IK, keeps
+/// ||θ5| − 90°| ≥ `turn_margin` and joints 1–5 ≥ 3° inside their limits; else the feasible one with the largest margin. With `points`
+/// on face `to`, the straight rolls through them after the turn ([`straight_roll`]) must track
 /// too. Returns the pose, (yaw, pitch) and the margin.
 fn plan_pre_turn(
     sim: &Sim,
@@ -633,7 +633,7 @@ fn plan_pre_turn(
     i: usize,
     (from, to): (usize, usize),
     g_edge: &Isometry3<f64>,
-    point: Option<[f64; 2]>,
+    points: &[[f64; 2]],
 ) -> Result<(Isometry3<f64>, [f64; 2], f64)> {
     let arm = sim.arms.arm(i)?;
     let (_, axis, _) = CubeNet::fold(from, to).map_err(|e| perr("face switch", e))?;
@@ -672,18 +672,33 @@ fn plan_pre_turn(
         let Ok(mut poses) = turn_poses(sim, hand, from, to, &g) else {
             continue;
         };
-        if let (Some(p), Some(end)) = (point, poses.last().copied()) {
-            let Ok(more) = straight_roll(sim, hand, i, to, &end, p) else {
-                continue;
+        let mut rolled = true;
+        for p in points {
+            let Some(end) = poses.last().copied() else {
+                break;
+            };
+            let Ok(more) = straight_roll(sim, hand, i, to, &end, *p) else {
+                rolled = false;
+                break;
             };
             poses.extend(more);
+        }
+        if !rolled {
+            continue;
         }
         let mut scratch = CubeReconfig::new();
         let Ok(path) = track(arm, i, &q0, &poses, &hand.prune, &mut scratch) else {
             continue;
         };
         let margin = path.iter().map(wrist_margin).fold(f64::INFINITY, f64::min);
-        if margin >= hand.prune.turn_margin {
+        // Room inside the joint limits (joints 1–5; the real rolls differ a little from the
+        // planned straight ones).
+        let lim = arm.puma().limits;
+        let room = path
+            .iter()
+            .flat_map(|q| (0..5).map(move |j| (q[j] - lim.lower[j]).min(lim.upper[j] - q[j])))
+            .fold(f64::INFINITY, f64::min);
+        if margin >= hand.prune.turn_margin && room >= 3f64.to_radians() {
             return Ok((g, c, margin));
         }
         if best.as_ref().map_or(true, |b| margin > b.2) {
@@ -769,8 +784,11 @@ pub fn reconfigure_to(
 
 /// Face switching as in §6.3.2: finger `i` rolls from `cur` to the edge its face shares with
 /// face `to`, turns about the edge onto `to` and rolls straight on to the point `point`
-/// (face-local u, v on `to`; [`straight_roll`]'s end is the goal of a SUPCI leg). On the new
-/// face the net's g1, g2 flows are the real face's e_v, e_u: +y and −x on the top face 5.
+/// (face-local u, v on `to`), the roll one flow of Eq 5.2 ([`straight_roll`]). The fingertip's
+/// orientation at the edge is planned (`plan_pre_turn`) for the turn, the roll and straight
+/// rolls through the points `then` the finger will visit afterwards (e.g. a bracket motion's
+/// corners). On the new face the net's g1, g2 flows are the real face's e_v, e_u: +y and −x
+/// on the top face 5.
 pub fn switch_face(
     sim: &mut Sim,
     hand: &CubeHand,
@@ -778,18 +796,20 @@ pub fn switch_face(
     cur: CubeContact,
     to: usize,
     point: [f64; 2],
+    then: &[[f64; 2]],
     lp: Loop,
 ) -> Result<CubeReconfig> {
-    reconfigure_via(sim, hand, i, cur, to, Leg::Point(point), lp)
+    reconfigure_via(sim, hand, i, cur, to, Leg::Point(point, then), lp)
 }
 
 /// The goal of the last leg of a reconfiguration.
 #[derive(Debug, Clone, Copy)]
-enum Leg {
+enum Leg<'a> {
     /// A full state on the goal face.
     State([f64; 5]),
-    /// A contact point on the goal face, the orientation kept.
-    Point([f64; 2]),
+    /// A contact point on the goal face reached by a straight roll, and the points visited
+    /// after it (planned for, not executed).
+    Point([f64; 2], &'a [[f64; 2]]),
 }
 
 fn reconfigure_via(
@@ -798,7 +818,7 @@ fn reconfigure_via(
     i: usize,
     cur: CubeContact,
     to: usize,
-    leg: Leg,
+    leg: Leg<'_>,
     lp: Loop,
 ) -> Result<CubeReconfig> {
     let mut out = CubeReconfig::new();
@@ -828,17 +848,17 @@ fn reconfigure_via(
                     .pose(sim, i, to, &s)
                     .and_then(|g_home| hand.state_on(sim, i, cur.face, &g_home, &state))
                     .unwrap_or(state),
-                Leg::Point(_) => state,
+                Leg::Point(..) => state,
             };
             [h[0], h[1], g[2], g[3], h[4]]
         };
         // The contact point on the fingertip at the edge, chosen for the turn (§6.4.4).
         let g_keep = hand.pose(sim, i, face, &edge_goal)?;
-        let point = match leg {
-            Leg::Point(p) => Some(p),
-            Leg::State(_) => None,
+        let points: Vec<[f64; 2]> = match leg {
+            Leg::Point(p, then) => std::iter::once(p).chain(then.iter().copied()).collect(),
+            Leg::State(_) => Vec::new(),
         };
-        let (g_pre, turn, margin) = plan_pre_turn(sim, hand, i, (face, to), &g_keep, point)?;
+        let (g_pre, turn, margin) = plan_pre_turn(sim, hand, i, (face, to), &g_keep, &points)?;
         let edge_goal = hand.state_on(sim, i, face, &g_pre, &edge_goal)?;
         out.pre_turn = Some(turn);
         out.turn_margin = Some(margin);
@@ -877,7 +897,7 @@ fn reconfigure_via(
     match leg {
         Leg::State(s) => roll(sim, hand, i, face, &state, &s, &mut out, None)?,
         // The straight roll, from where the turn really ended (one flow of Eq 5.2, no brackets).
-        Leg::Point(p) => {
+        Leg::Point(p, _) => {
             let g = sim.arms.arm(i)?.believed_fingertip();
             let poses = straight_roll(sim, hand, i, face, &g, p)?;
             let path = path_through(sim, hand, i, &poses, &mut out)?;
@@ -889,6 +909,65 @@ fn reconfigure_via(
         }
     }
     Ok(out)
+}
+
+/// A Lie-bracket motion of finger `i` on the face it touches (§6.3.2, Figs 6.16–6.17): the
+/// flows g1 ε, g2 ε, −g1 ε, −g2 ε of Eq 5.2 (the [g1, g2] loop; RK4 on the sphere-on-plane
+/// pair), pruned IK, executed. Returns the record and the palm-frame directions in which the
+/// model's contact moved along the face during the first g1 and g2 flows: on face 2 +y and +z,
+/// on face 5 +y and −x (the net's directions are the real face's, §6.3.2's correction).
+pub fn bracket_on_face(
+    sim: &mut Sim,
+    hand: &CubeHand,
+    i: usize,
+    eps: f64,
+) -> Result<(CubeReconfig, [Vector3<f64>; 2])> {
+    let mut out = CubeReconfig::new();
+    let finger = hand.finger(i)?;
+    let cur = hand.contact(sim, i, &[0.0; 5])?;
+    let face = cur.face;
+    let (e_u, e_v) = CubeNet::rolling_directions(face).map_err(|e| perr("cube bracket", e))?;
+    let rot = sim.object_believed.rotation;
+    let mut states = vec![cur.state];
+    let mut a = cur.state;
+    let mut dirs = [Vector3::zeros(); 2];
+    for (k, (field, sign)) in [(0, 1.0), (1, 1.0), (0, -1.0), (1, -1.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let start = a;
+        let mut vel = [0.0; 6];
+        vel[3 + field] = sign;
+        let m = ((eps.abs() / sim.options.flow_step).ceil() as usize).max(1);
+        for _ in 0..m {
+            a = rk4(&finger.pair, &a, &vel, eps.abs() / m as f64)
+                .map_err(|e| perr("cube bracket", e))?;
+            states.push(a);
+        }
+        if k < 2 {
+            let d = e_u * (a[2] - start[2]) + e_v * (a[3] - start[3]);
+            dirs[k] = rot * d.try_normalize(1e-12).unwrap_or_else(Vector3::zeros);
+        }
+    }
+    let half = hand.net.half();
+    out.overshoot = states
+        .iter()
+        .map(|s| (s[2].abs() - half).max(s[3].abs() - half).max(0.0))
+        .fold(0.0, f64::max);
+    let poses: Vec<Isometry3<f64>> = thinned_poses(&states, sim.options.path_step, |s| {
+        hand.pose(sim, i, face, s)
+    })?
+    .into_iter()
+    .map(|(_, g)| g)
+    .collect();
+    let path = path_through(sim, hand, i, &poses, &mut out)?;
+    let mut paths: Paths = vec![None; sim.arms.len()];
+    paths[i] = Some(path);
+    out.commands = sim.execute(
+        &format!("cube bracket finger {} face {face}", i + 1),
+        &paths,
+    )?;
+    Ok((out, dirs))
 }
 
 /// Noise-free readings (V) of finger `i`'s sensors now, the patch clipped to the face it
@@ -980,40 +1059,51 @@ fn roll(
     .collect();
     let path = path_through(sim, hand, i, &poses, out)?;
     let phase = format!("cube reconfigure finger {}", i + 1);
-    let c = match watch {
-        None => {
-            let mut paths: Paths = vec![None; sim.arms.len()];
-            paths[i] = Some(path);
-            sim.execute(&phase, &paths)?
-        }
-        Some(to_face) => {
-            let n_to = CubeNet::normal(to_face).map_err(|e| perr("cube roll", e))?;
-            let mut run = 0;
-            let mut c = (0, 0);
-            for w in path.windows(2) {
-                let mut paths: Paths = vec![None; sim.arms.len()];
-                paths[i] = Some(w.to_vec());
-                let (b, a) = sim.execute(&phase, &paths)?;
-                c = (c.0 + b, c.1 + a);
-                if sim.world.dropped() {
-                    break;
-                }
-                let call = edge_call_any_side(&hand.rule, &edge_reading(sim, hand, i)?);
-                run = if call == EdgeCall::Edge { run + 1 } else { 0 };
-                if run >= hand.rule.persist.max(1) && out.edge_called_at.is_none() {
-                    let p = sim.world.object_pose().inverse()
-                        * Point3::from(sim.world.contacts()[i].point);
-                    out.edge_called_at = Some(half - n_to.dot(&p.coords));
-                }
-            }
-            c
-        }
-    };
+    let c = execute_watched(sim, hand, i, &phase, path, watch, out)?;
     out.commands.0 += c.0;
     out.commands.1 += c.1;
     out.error = out.error.max(report.error);
     out.overshoot = out.overshoot.max(overshoot);
     Ok(())
+}
+
+/// Execute arm `i`'s joint path; `watch = Some(f)`: point by point, the edge rule run on each
+/// reading, the first call (persisting `rule.persist` readings) recording the true contact's
+/// distance from the edge with face `f` in `out.edge_called_at`.
+fn execute_watched(
+    sim: &mut Sim,
+    hand: &CubeHand,
+    i: usize,
+    phase: &str,
+    path: Vec<[f64; 6]>,
+    watch: Option<usize>,
+    out: &mut CubeReconfig,
+) -> Result<(usize, usize)> {
+    let Some(to_face) = watch else {
+        let mut paths: Paths = vec![None; sim.arms.len()];
+        paths[i] = Some(path);
+        return sim.execute(phase, &paths);
+    };
+    let half = hand.net.half();
+    let n_to = CubeNet::normal(to_face).map_err(|e| perr("cube roll", e))?;
+    let mut run = 0;
+    let mut c = (0, 0);
+    for w in path.windows(2) {
+        let mut paths: Paths = vec![None; sim.arms.len()];
+        paths[i] = Some(w.to_vec());
+        let (b, a) = sim.execute(phase, &paths)?;
+        c = (c.0 + b, c.1 + a);
+        if sim.world.dropped() {
+            break;
+        }
+        let call = edge_call_any_side(&hand.rule, &edge_reading(sim, hand, i)?);
+        run = if call == EdgeCall::Edge { run + 1 } else { 0 };
+        if run >= hand.rule.persist.max(1) && out.edge_called_at.is_none() {
+            let p = sim.world.object_pose().inverse() * Point3::from(sim.world.contacts()[i].point);
+            out.edge_called_at = Some(half - n_to.dot(&p.coords));
+        }
+    }
+    Ok(c)
 }
 
 /// Reconfigurable rotation of the cube (Fig 5.29 on the cube): repeat {fixed-point rotation by

@@ -107,6 +107,10 @@ pub enum ProcedureSpec {
         #[serde(default = "crate::gaiting::default_retract")]
         retract: f64,
     },
+    /// Face switching on the cube held on its table (§6.3.2, `crate::face_switch`): a bracket
+    /// motion on the vertical face, the roll to the top edge, the turn onto the top face and the
+    /// roll on, the same bracket motion on the top face.
+    FaceSwitch(crate::face_switch::FaceSwitchSpec),
     /// Reconfigurable rotation of the cube (`crate::cube::reconfigurable_cube`): rotate a step
     /// (PCwF), roll each finger to its home on the face the station line meets, switching faces
     /// across an edge when needed, (closed) check slip.
@@ -317,6 +321,12 @@ impl Experiment {
                     *loop_,
                 )
                 .map(|_| ()),
+                ProcedureSpec::FaceSwitch(spec) => crate::face_switch::face_switch(&mut sim, spec)
+                    .map(|r| {
+                        sim.log
+                            .procedures
+                            .push(crate::face_switch::face_switch_record(&r))
+                    }),
             };
             progress(k + 1, total, &format!("{p:?}"));
             if let Err(e) = r {

@@ -10,6 +10,7 @@ pub mod cube;
 pub mod edge;
 pub mod error;
 pub mod experiment;
+pub mod face_switch;
 pub mod gaiting;
 pub mod log;
 pub mod metrics;

@@ -1,0 +1,49 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! Face switching on the cube (§6.3.2, §6.4.4): the switch completes onto the top face with no
+//! flipped wrist and small joint steps; the flows map to the real face's directions.
+
+use testbed::face_switch::{face_switch, FaceSwitchSpec};
+use testbed::{Bench, ProcedureOptions, Sim};
+
+#[test]
+fn face_switch_completes_onto_the_top_face() {
+    let mut bench = Bench::cube();
+    bench.object.mass = 50.0;
+    let opts = ProcedureOptions {
+        steer_passes: 400,
+        steer_critical_distance: Some(0.02),
+        reduce_counts: 100,
+        ..ProcedureOptions::default()
+    };
+    let mut sim = Sim::new(&bench, opts).unwrap();
+    let t0 = std::time::Instant::now();
+    let r = face_switch(&mut sim, &FaceSwitchSpec::default()).unwrap();
+    assert!(r.error.is_none(), "{:?}", r.error);
+    assert!(r.switched && r.faces == Some((2, 5)), "{r:?}");
+    assert_eq!(r.final_face, 5);
+    assert!(!r.dropped);
+    assert!(r.limits_ok);
+    // No pruned flip: the plain closest-solution rule never had to be overruled.
+    assert_eq!(r.ik_prunes, 0);
+    assert!(
+        r.max_joint_step_deg <= 3.0 + 1e-9,
+        "{}",
+        r.max_joint_step_deg
+    );
+    assert!(r.interp_deviation < 0.01, "{}", r.interp_deviation);
+    assert!(r.turn_margin_deg.unwrap() >= 25.0);
+    assert!(r.final_contact_error.unwrap() < 0.05);
+    // g1, g2 on face 2: +y, +z (palm); on face 5 +y and −x up to the spin ψ (§6.3.2).
+    let d = &r.flow_directions;
+    assert_eq!(d.len(), 4);
+    assert!(d[0][1] > 0.99 && d[1][2] > 0.99, "{d:?}");
+    assert!(d[2][1] > 0.8 && d[3][0] < -0.8, "{d:?}");
+    assert!(r.wrist_path.iter().any(|p| p.0 == 2));
+    assert!(t0.elapsed().as_secs_f64() < 30.0);
+}
+
+#[test]
+fn face_switch_refuses_the_ball() {
+    let mut sim = Sim::new(&Bench::ball(), ProcedureOptions::default()).unwrap();
+    assert!(face_switch(&mut sim, &FaceSwitchSpec::default()).is_err());
+}

@@ -263,7 +263,7 @@ fn run_motions(
     ];
     let r = switch_face(sim, &hand, i, cur, TOP, goal, &corners, spec.loop_)?;
     add(rep, &r);
-    rep.switched = r.switched.map_or(false, |(_, to)| to == TOP);
+    rep.switched = r.switched.is_some_and(|(_, to)| to == TOP);
     rep.faces = r.switched;
     rep.edge_call = r.edge_call;
     rep.edge_called_at = r.edge_called_at;

@@ -4,11 +4,15 @@
 
 use crate::cmd::run::SuiteOptions;
 use crate::error::CliError;
-use crate::report::{Section, Table};
+use crate::figure::{self, Plot, Series};
+use crate::report::{Figure, Section, Table};
 use crate::suite::testbed::{header, outcome_cells, run, stop_reason};
 use serde_json::json;
 use testbed::edge::{edge_rates, ApproachConfig, EdgeRule};
 use testbed::Bench;
+
+/// §6.3.2's face switch (Figs 6.16–6.17).
+const FACE_SWITCH: &str = include_str!("../../../../examples/section-6.3.2-face-switch.toml");
 
 /// Table 6.2's trials: the file and the dissertation's result.
 const ROWS: [(&str, &str, &str); 6] = [
@@ -90,6 +94,7 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
             "sample_fp": [r.sample_fp.0, r.sample_fp.1], "sample_fn": [r.sample_fn.0, r.sample_fn.1],
         }));
     }
+    let (switch, figures) = face_switch_figures()?;
     Ok(Section {
         id: "cube".into(),
         title: "The cube: face and edge grasps (Table 6.2) and edge detection (Fig 6.18)".into(),
@@ -117,12 +122,113 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
                 rule.persist,
                 rate_text.join("; ")
             ),
+            format!(
+                "Face switching (§6.3.2, §6.4.4; decision 0750): finger 3 from face 2 over the top \
+                 edge onto face 5, a [g1, g2] bracket motion before and after. Switched: {}; final \
+                 face {}; contact {:.3} in from its goal; fingertip turned {:?}° (yaw, pitch) \
+                 before the edge so the turn keeps ||θ5| − 90°| ≥ {:.0}° (square to the face the \
+                 wrist passes within 7° of its singularity and θ4 runs into its limit); largest \
+                 joint step {:.2}°; IK prunes {}; edge rule first called the edge {} from the \
+                 geometric edge; contact kept throughout: {} (min N {:.2} lbf); dropped: {}.",
+                switch["switched"],
+                switch["final_face"],
+                switch["final_contact_error"].as_f64().unwrap_or(f64::NAN),
+                switch["pre_turn_deg"],
+                switch["turn_margin_deg"].as_f64().unwrap_or(f64::NAN),
+                switch["max_joint_step_deg"].as_f64().unwrap_or(f64::NAN),
+                switch["ik_prunes"],
+                switch["edge_called_at"]
+                    .as_f64()
+                    .map_or("never".to_string(), |d| format!("{d:.2} in")),
+                switch["contact_kept"],
+                switch["min_normal_force"].as_f64().unwrap_or(f64::NAN),
+                switch["dropped"],
+            ),
         ],
-        figures: vec![],
+        figures,
         table: Some(Table {
             header: header(&["translation", "dissertation"]),
             rows,
         }),
-        results: json!({ "experiments": results, "edge_rates": rates }),
+        results: json!({ "experiments": results, "edge_rates": rates, "face_switch": switch }),
     })
+}
+
+/// The face switch of `examples/section-6.3.2-face-switch.toml` (about 4 s, also in quick
+/// mode): its report and Fig 6.17 remade, the wrist centre in the palm frame seen along x
+/// (the bracket on face 2) and from above (the bracket on face 5).
+fn face_switch_figures() -> Result<(serde_json::Value, Vec<Figure>), CliError> {
+    let internal = |e: testbed::TestbedError| CliError::internal(e.to_string());
+    let exp = testbed::Experiment::from_toml_str(FACE_SWITCH).map_err(internal)?;
+    let spec = exp
+        .procedures
+        .iter()
+        .find_map(|p| match p {
+            testbed::ProcedureSpec::FaceSwitch(s) => Some(*s),
+            _ => None,
+        })
+        .ok_or_else(|| CliError::internal("the face-switch file has no face_switch procedure"))?;
+    let mut sim = testbed::Sim::new(&exp.bench().map_err(internal)?, exp.options.clone())
+        .map_err(internal)?;
+    let r = testbed::face_switch::face_switch(&mut sim, &spec).map_err(internal)?;
+    let parts = [
+        "bracket on face 2",
+        "roll, turn, roll on",
+        "bracket on face 5",
+    ];
+    let view = |title: &str, x: usize, y: usize, xl: &str, yl: &str| {
+        figure::render(&Plot {
+            title: title.into(),
+            x_label: xl.into(),
+            y_label: yl.into(),
+            series: (0..3u8)
+                .map(|k| {
+                    Series::line(
+                        parts[k as usize],
+                        r.wrist_path
+                            .iter()
+                            .filter(|p| p.0 == k)
+                            .map(|p| (p.1[x], p.1[y]))
+                            .collect(),
+                        k as usize,
+                    )
+                })
+                .filter(|s| !s.points.is_empty())
+                .collect(),
+            equal_aspect: true,
+        })
+    };
+    let side = view(
+        "Fig 6.17: wrist centre during the face switch, seen along x",
+        1,
+        2,
+        "y in the palm frame (in)",
+        "z (in)",
+    )?;
+    let top = view(
+        "Fig 6.17: wrist centre during the face switch, seen from above",
+        0,
+        1,
+        "x in the palm frame (in)",
+        "y (in)",
+    )?;
+    let figures = vec![
+        Figure {
+            file: "fig-6-17-wrist-side.svg".into(),
+            svg: side,
+            caption: "Fig 6.17 remade (side view): robot 3's wrist centre in the palm frame \
+                      during the bracket motion on face 2, the switch onto face 5 and the \
+                      bracket motion there (§6.3.2)."
+                .into(),
+        },
+        Figure {
+            file: "fig-6-17-wrist-top.svg".into(),
+            svg: top,
+            caption: "Fig 6.17 remade (top view): the same wrist path seen from above.".into(),
+        },
+    ];
+    Ok((
+        serde_json::to_value(&r).map_err(|e| CliError::internal(e.to_string()))?,
+        figures,
+    ))
 }

@@ -2,8 +2,8 @@
 //! 2 (+x), the cube resting on its table (held: 50 lb), a bracket motion there, the roll up to
 //! the top edge, the contact normal turned −90° about the edge onto the top face 5, the roll
 //! on, and the same bracket motion on face 5; IK pruned so the wrist does not flip (§6.4.4).
-//! `cargo run --release -p testbed --example face_switch` (the same as
-//! `examples/section-6.3.2-face-switch.toml`).
+//! `cargo run --release -p testbed --example face_switch [to-face [start-below]]` (the same as
+//! `examples/section-6.3.2-face-switch.toml`; `3` or `1`: across a vertical edge instead).
 
 use testbed::face_switch::{face_switch, face_switch_record, FaceSwitchSpec};
 use testbed::{Bench, ProcedureOptions, Sim};
@@ -19,7 +19,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let mut sim = Sim::new(&bench, opts)?;
     let t0 = std::time::Instant::now();
-    let r = face_switch(&mut sim, &FaceSwitchSpec::default())?;
+    // Optional argument: the face to switch to (5: the top, §6.3.2; 3 or 1: across a vertical
+    // edge).
+    let mut spec = FaceSwitchSpec::default();
+    if let Some(to) = std::env::args().nth(1) {
+        spec.to = to.parse()?;
+    }
+    if let Some(b) = std::env::args().nth(2) {
+        spec.start_below = b.parse()?;
+    }
+    let r = face_switch(&mut sim, &spec)?;
     for ev in sim.log.events.iter().filter(|e| e.starts_with("cube")) {
         println!("  {ev}");
     }

@@ -32,7 +32,10 @@ pub struct FaceSwitchSpec {
     pub start_below: f64,
     /// Start: fingertip pressed this far into the face, in.
     pub depth: f64,
-    /// Goal on the top face: this far in from the edge, in (the straight roll after the turn
+    /// Face to switch to (contact::cube numbering): 5 (top, §6.3.2) or a side neighbour
+    /// across a vertical edge (3 or 1 from face 2).
+    pub to: usize,
+    /// Goal on face `to`: this far in from the edge, in (the straight roll after the turn
     /// pitches the finger further; 0.8 in is what robot 3's wrist allows, decision 0750).
     pub target: f64,
     /// Bracket motion: rolling angle of each of the four flows, rad.
@@ -48,6 +51,7 @@ impl Default for FaceSwitchSpec {
             finger: 3,
             start_below: 1.0,
             depth: 0.1,
+            to: TOP,
             target: 0.4,
             bracket: 0.12,
             loop_: Loop::Closed,
@@ -78,6 +82,8 @@ pub struct FaceSwitchReport {
     pub interp_deviation: f64,
     /// Path segments sampled finer near the wrist singularity.
     pub refined: usize,
+    /// Farthest a rolling plan's contact went beyond its face's edges, in.
+    pub overshoot: f64,
     /// Fingertip rotation chosen before the turn (yaw about the in-face axis to the edge,
     /// pitch about the edge), degrees.
     pub pre_turn_deg: Option<[f64; 2]>,
@@ -171,6 +177,7 @@ pub fn face_switch(sim: &mut Sim, spec: &FaceSwitchSpec) -> Result<FaceSwitchRep
         max_joint_step_deg: 0.0,
         interp_deviation: 0.0,
         refined: 0,
+        overshoot: 0.0,
         pre_turn_deg: None,
         turn_margin_deg: None,
         final_contact_error: None,
@@ -239,6 +246,7 @@ fn run_motions(
         rep.max_joint_step_deg = rep.max_joint_step_deg.max(r.max_step.to_degrees());
         rep.interp_deviation = rep.interp_deviation.max(r.interp_deviation);
         rep.refined += r.refined;
+        rep.overshoot = rep.overshoot.max(r.overshoot);
     };
     // Bracket motion on the vertical face.
     let (b1, d1) = bracket_on_face(sim, &hand, i, spec.bracket)?;
@@ -251,8 +259,23 @@ fn run_motions(
     }
     // The switch.
     let cur = hand.contact(sim, i, &[0.0; 5])?;
-    let goal = [-a + spec.target, cur.state[3]];
-    // The bracket motion to come on the top face, as straight rolls through its corners (g1
+    let to = spec.to;
+    // The goal: `target` in from the shared edge on face `to`, level with the contact now.
+    let goal = {
+        let (_, axis, _) = contact::cube::CubeNet::fold(cur.face, to).map_err(perr)?;
+        let n_from = contact::cube::CubeNet::normal(cur.face).map_err(perr)?;
+        let n_to = contact::cube::CubeNet::normal(to).map_err(perr)?;
+        let p_now = hand
+            .net
+            .face_frame(cur.face)
+            .map_err(perr)?
+            .transform_point(&Point3::new(cur.state[2], cur.state[3], 0.0));
+        let edge = n_from * a + n_to * a + axis * axis.dot(&p_now.coords);
+        let g_o = Point3::from(edge - n_from * spec.target);
+        let l = hand.net.face_frame(to).map_err(perr)?.inverse() * g_o;
+        [l.x, l.y]
+    };
+    // The bracket motion to come on face `to`, as straight rolls through its corners (g1
     // along e_v, g2 along e_u), so the wrist is planned for it before the turn.
     let h = hand.fingers[i].r_roll * spec.bracket;
     let corners = [
@@ -261,9 +284,9 @@ fn run_motions(
         [goal[0] + h, goal[1]],
         goal,
     ];
-    let r = switch_face(sim, &hand, i, cur, TOP, goal, &corners, spec.loop_)?;
+    let r = switch_face(sim, &hand, i, cur, to, goal, &corners, spec.loop_)?;
     add(rep, &r);
-    rep.switched = r.switched.is_some_and(|(_, to)| to == TOP);
+    rep.switched = r.switched.is_some_and(|(_, t)| t == to);
     rep.faces = r.switched;
     rep.edge_call = r.edge_call;
     rep.edge_called_at = r.edge_called_at;
@@ -272,7 +295,7 @@ fn run_motions(
     // Final contact error: the true contact against the goal point on the top face.
     let c = sim.world.contacts()[i];
     let p_o = sim.world.object_pose().inverse() * Point3::from(c.point);
-    let frame = hand.net.face_frame(TOP).map_err(perr)?;
+    let frame = hand.net.face_frame(to).map_err(perr)?;
     let target = frame * Point3::new(goal[0], goal[1], 0.0);
     rep.final_contact_error = Some((p_o - target).norm());
     rep.final_face = hand.contact(sim, i, &[0.0; 5])?.face;
@@ -312,6 +335,7 @@ pub fn face_switch_record(r: &FaceSwitchReport) -> ProcedureRecord {
         format!("max joint step: {:.2}°", r.max_joint_step_deg),
         format!("interpolation deviation: {:.4} in", r.interp_deviation),
         format!("refined segments: {}", r.refined),
+        format!("plan overshoot beyond the face: {:.3} in", r.overshoot),
         format!("pre-turn (yaw, pitch): {:?}°", r.pre_turn_deg),
         format!("turn margin ||θ5| − 90°|: {:?}°", r.turn_margin_deg),
         format!(

@@ -47,3 +47,26 @@ fn face_switch_refuses_the_ball() {
     let mut sim = Sim::new(&Bench::ball(), ProcedureOptions::default()).unwrap();
     assert!(face_switch(&mut sim, &FaceSwitchSpec::default()).is_err());
 }
+
+#[test]
+fn vertical_edge_to_face_3_is_out_of_reach_for_robot_3() {
+    // Across the vertical edge at +y no fingertip orientation at the edge lets robot 3 turn
+    // within its joint limits (decision 0750); the run says so instead of moving.
+    let mut bench = Bench::cube();
+    bench.object.mass = 50.0;
+    let mut sim = Sim::new(&bench, ProcedureOptions::default()).unwrap();
+    let spec = FaceSwitchSpec {
+        to: 3,
+        ..FaceSwitchSpec::default()
+    };
+    let r = face_switch(&mut sim, &spec).unwrap();
+    assert!(!r.switched);
+    assert!(
+        r.error
+            .as_deref()
+            .unwrap_or("")
+            .contains("no fingertip orientation"),
+        "{:?}",
+        r.error
+    );
+}

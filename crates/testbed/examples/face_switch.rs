@@ -2,37 +2,28 @@
 //! 2 (+x), the cube resting on its table (held: 50 lb), a bracket motion there, the roll up to
 //! the top edge, the contact normal turned −90° about the edge onto the top face 5, the roll
 //! on, and the same bracket motion on face 5; IK pruned so the wrist does not flip (§6.4.4).
-//! `cargo run --release -p testbed --example face_switch [to-face [start-below]]` (the same as
-//! `examples/section-6.3.2-face-switch.toml`; `3` or `1`: across a vertical edge instead).
+//! `cargo run --release -p testbed --example face_switch [to-face [start-below]]` runs
+//! `examples/section-6.3.2-face-switch.toml`; `3` or `1`: across a vertical edge instead.
 
-use testbed::face_switch::{face_switch, face_switch_record, FaceSwitchSpec};
-use testbed::{Bench, ProcedureOptions, Sim};
+use testbed::face_switch::{face_switch, face_switch_record, from_experiment};
+use testbed::Sim;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut bench = Bench::cube();
-    bench.object.mass = 50.0;
-    let opts = ProcedureOptions {
-        steer_passes: 400,
-        steer_critical_distance: Some(0.02),
-        reduce_counts: 100,
-        ..ProcedureOptions::default()
-    };
-    let mut sim = Sim::new(&bench, opts)?;
-    let t0 = std::time::Instant::now();
-    // Optional argument: the face to switch to (5: the top, §6.3.2; 3 or 1: across a vertical
-    // edge).
-    let mut spec = FaceSwitchSpec::default();
+    let (mut sim, mut spec) = from_experiment(include_str!(
+        "../../../examples/section-6.3.2-face-switch.toml"
+    ))?;
     if let Some(to) = std::env::args().nth(1) {
         spec.to = to.parse()?;
     }
     if let Some(b) = std::env::args().nth(2) {
         spec.start_below = b.parse()?;
     }
+    let t0 = std::time::Instant::now();
     let r = face_switch(&mut sim, &spec)?;
     for ev in sim.log.events.iter().filter(|e| e.starts_with("cube")) {
         println!("  {ev}");
     }
-    phases(&sim);
+    phases(&sim, spec.finger.saturating_sub(1));
     let rec = face_switch_record(&r);
     println!("{}", rec.stop);
     for n in &rec.notes {
@@ -45,25 +36,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     Ok(())
 }
-/// Per phase of the run: world steps, steps without contact, smallest normal force (finger 3).
-fn phases(sim: &Sim) {
-    let mut last = String::new();
-    let (mut n, mut off, mut minn) = (0, 0, f64::INFINITY);
+
+/// Per phase of the run: world steps, steps without contact, smallest normal force (finger i).
+fn phases(sim: &Sim, i: usize) {
+    let mut rows: Vec<(String, usize, usize, f64)> = Vec::new();
     for s in &sim.log.steps {
-        if s.phase != last {
-            if n > 0 {
-                println!("    phase {last}: {n} steps, {off} inactive, min N {minn:.3}");
+        let c = s.contacts[i];
+        match rows.last_mut() {
+            Some(r) if r.0 == s.phase => {
+                r.1 += 1;
+                r.2 += usize::from(!c.active);
+                r.3 = r.3.min(c.normal_force);
             }
-            last = s.phase.clone();
-            n = 0;
-            off = 0;
-            minn = f64::INFINITY;
+            _ => rows.push((s.phase.clone(), 1, usize::from(!c.active), c.normal_force)),
         }
-        n += 1;
-        if !s.contacts[2].active {
-            off += 1;
-        }
-        minn = minn.min(s.contacts[2].normal_force);
     }
-    println!("    phase {last}: {n} steps, {off} inactive, min N {minn:.3}");
+    for (p, n, off, minn) in rows {
+        println!("    phase {p}: {n} steps, {off} inactive, min N {minn:.3}");
+    }
 }

@@ -949,18 +949,7 @@ pub fn bracket_on_face(
             dirs[k] = rot * d.try_normalize(1e-12).unwrap_or_else(Vector3::zeros);
         }
     }
-    let half = hand.net.half();
-    out.overshoot = states
-        .iter()
-        .map(|s| (s[2].abs() - half).max(s[3].abs() - half).max(0.0))
-        .fold(0.0, f64::max);
-    let poses: Vec<Isometry3<f64>> = thinned_poses(&states, sim.options.path_step, |s| {
-        hand.pose(sim, i, face, s)
-    })?
-    .into_iter()
-    .map(|(_, g)| g)
-    .collect();
-    let path = path_through(sim, hand, i, &poses, &mut out)?;
+    let path = states_path(sim, hand, i, face, &states, &mut out)?;
     let mut paths: Paths = vec![None; sim.arms.len()];
     paths[i] = Some(path);
     out.commands = sim.execute(
@@ -1046,25 +1035,38 @@ fn roll(
     ));
     let states = flow_states(&finger.pair, from, &report, sim.options.flow_step)
         .map_err(|e| perr("cube roll", e))?;
-    let half = hand.net.half();
-    let overshoot = states
-        .iter()
-        .map(|s| (s[2].abs() - half).max(s[3].abs() - half).max(0.0))
-        .fold(0.0, f64::max);
-    let poses: Vec<Isometry3<f64>> = thinned_poses(&states, sim.options.path_step, |s| {
-        hand.pose(sim, i, face, s)
-    })?
-    .into_iter()
-    .map(|(_, g)| g)
-    .collect();
-    let path = path_through(sim, hand, i, &poses, out)?;
+    let path = states_path(sim, hand, i, face, &states, out)?;
     let phase = format!("cube reconfigure finger {}", i + 1);
     let c = execute_watched(sim, hand, i, &phase, path, watch, out)?;
     out.commands.0 += c.0;
     out.commands.1 += c.1;
     out.error = out.error.max(report.error);
-    out.overshoot = out.overshoot.max(overshoot);
     Ok(())
+}
+
+/// The joint path of arm `i` through rolling states on `face` (thinned to `path_step`, pruned
+/// IK); the farthest the states' contact goes beyond the face's edges goes into `out.overshoot`.
+fn states_path(
+    sim: &Sim,
+    hand: &CubeHand,
+    i: usize,
+    face: usize,
+    states: &[[f64; 5]],
+    out: &mut CubeReconfig,
+) -> Result<Vec<[f64; 6]>> {
+    let half = hand.net.half();
+    let over = states
+        .iter()
+        .map(|s| (s[2].abs() - half).max(s[3].abs() - half).max(0.0))
+        .fold(0.0, f64::max);
+    out.overshoot = out.overshoot.max(over);
+    let poses: Vec<Isometry3<f64>> = thinned_poses(states, sim.options.path_step, |s| {
+        hand.pose(sim, i, face, s)
+    })?
+    .into_iter()
+    .map(|(_, g)| g)
+    .collect();
+    path_through(sim, hand, i, &poses, out)
 }
 
 /// Execute arm `i`'s joint path; `watch = Some(f)`: point by point, the edge rule run on each

@@ -153,6 +153,21 @@ fn approach(sim: &mut Sim, i: usize, below: f64, depth: f64) -> Result<()> {
     Ok(())
 }
 
+/// The simulation and the settings of an experiment file's first `face_switch` procedure
+/// (`examples/section-6.3.2-face-switch.toml`): its bench and options.
+pub fn from_experiment(text: &str) -> Result<(Sim, FaceSwitchSpec)> {
+    let exp = crate::experiment::Experiment::from_toml_str(text)?;
+    let spec = exp
+        .procedures
+        .iter()
+        .find_map(|p| match p {
+            crate::experiment::ProcedureSpec::FaceSwitch(s) => Some(*s),
+            _ => None,
+        })
+        .ok_or_else(|| perr("the experiment has no face_switch procedure"))?;
+    Ok((Sim::new(&exp.bench()?, exp.options.clone())?, spec))
+}
+
 /// Run the experiment on `sim` (a cube bench; the cube held by its weight on its table).
 /// Errors only for a wrong bench or finger; a failure of the motion is reported in `error`.
 pub fn face_switch(sim: &mut Sim, spec: &FaceSwitchSpec) -> Result<FaceSwitchReport> {

@@ -2,22 +2,17 @@
 //! Face switching on the cube (§6.3.2, §6.4.4): the switch completes onto the top face with no
 //! flipped wrist and small joint steps; the flows map to the real face's directions.
 
-use testbed::face_switch::{face_switch, FaceSwitchSpec};
+use testbed::face_switch::{face_switch, from_experiment, FaceSwitchSpec};
 use testbed::{Bench, ProcedureOptions, Sim};
 
 #[test]
 fn face_switch_completes_onto_the_top_face() {
-    let mut bench = Bench::cube();
-    bench.object.mass = 50.0;
-    let opts = ProcedureOptions {
-        steer_passes: 400,
-        steer_critical_distance: Some(0.02),
-        reduce_counts: 100,
-        ..ProcedureOptions::default()
-    };
-    let mut sim = Sim::new(&bench, opts).unwrap();
+    let (mut sim, spec) = from_experiment(include_str!(
+        "../../../examples/section-6.3.2-face-switch.toml"
+    ))
+    .unwrap();
     let t0 = std::time::Instant::now();
-    let r = face_switch(&mut sim, &FaceSwitchSpec::default()).unwrap();
+    let r = face_switch(&mut sim, &spec).unwrap();
     assert!(r.error.is_none(), "{:?}", r.error);
     assert!(r.switched && r.faces == Some((2, 5)), "{r:?}");
     assert_eq!(r.final_face, 5);

@@ -159,17 +159,7 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
 /// (the bracket on face 2) and from above (the bracket on face 5).
 fn face_switch_figures() -> Result<(serde_json::Value, Vec<Figure>), CliError> {
     let internal = |e: testbed::TestbedError| CliError::internal(e.to_string());
-    let exp = testbed::Experiment::from_toml_str(FACE_SWITCH).map_err(internal)?;
-    let spec = exp
-        .procedures
-        .iter()
-        .find_map(|p| match p {
-            testbed::ProcedureSpec::FaceSwitch(s) => Some(*s),
-            _ => None,
-        })
-        .ok_or_else(|| CliError::internal("the face-switch file has no face_switch procedure"))?;
-    let mut sim = testbed::Sim::new(&exp.bench().map_err(internal)?, exp.options.clone())
-        .map_err(internal)?;
+    let (mut sim, spec) = testbed::face_switch::from_experiment(FACE_SWITCH).map_err(internal)?;
     let r = testbed::face_switch::face_switch(&mut sim, &spec).map_err(internal)?;
     let parts = [
         "bracket on face 2",

@@ -95,6 +95,8 @@ pub struct FaceSwitchReport {
     pub contact_kept: bool,
     /// Smallest normal force over those steps, lbf.
     pub min_normal_force: f64,
+    /// World steps since the first bracket, and how many of them had no contact.
+    pub steps: (usize, usize),
     /// Every executed joint within its limits at every world step.
     pub limits_ok: bool,
     /// The object dropped.
@@ -198,6 +200,7 @@ pub fn face_switch(sim: &mut Sim, spec: &FaceSwitchSpec) -> Result<FaceSwitchRep
         final_contact_error: None,
         contact_kept: false,
         min_normal_force: 0.0,
+        steps: (0, 0),
         limits_ok: false,
         dropped: false,
         flow_directions: Vec::new(),
@@ -220,10 +223,12 @@ pub fn face_switch(sim: &mut Sim, spec: &FaceSwitchSpec) -> Result<FaceSwitchRep
     rep.contact_kept = !steps.is_empty();
     rep.min_normal_force = f64::INFINITY;
     rep.limits_ok = true;
+    rep.steps.0 = steps.len();
     let every = (steps.len() / 1500).max(1);
     for (k, s) in steps.iter().enumerate() {
         if let Some(c) = s.contacts.get(i) {
             rep.contact_kept &= c.active;
+            rep.steps.1 += usize::from(!c.active);
             rep.min_normal_force = rep.min_normal_force.min(c.normal_force);
         }
         let Some(q) = s.joints.get(i) else { continue };
@@ -351,16 +356,26 @@ pub fn face_switch_record(r: &FaceSwitchReport) -> ProcedureRecord {
         format!("interpolation deviation: {:.4} in", r.interp_deviation),
         format!("refined segments: {}", r.refined),
         format!("plan overshoot beyond the face: {:.3} in", r.overshoot),
-        format!("pre-turn (yaw, pitch): {:?}°", r.pre_turn_deg),
-        format!("turn margin ||θ5| − 90°|: {:?}°", r.turn_margin_deg),
+        format!(
+            "pre-turn (yaw, pitch): {}",
+            r.pre_turn_deg
+                .map_or("none".into(), |t| format!("{:.0}°, {:.0}°", t[0], t[1]))
+        ),
+        format!(
+            "turn margin ||θ5| − 90°|: {}",
+            r.turn_margin_deg
+                .map_or("none".into(), |m| format!("{m:.1}°"))
+        ),
         format!(
             "final contact error: {}",
             r.final_contact_error
                 .map_or("none".into(), |e| format!("{e:.4} in"))
         ),
         format!(
-            "contact kept: {} (min N {:.3} lbf)",
+            "contact kept: {} ({} of {} world steps without contact, min N {:.3} lbf)",
             yn(r.contact_kept),
+            r.steps.1,
+            r.steps.0,
             r.min_normal_force
         ),
         format!("joint limits kept: {}", yn(r.limits_ok)),

@@ -129,7 +129,8 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
                  before the edge so the turn keeps ||θ5| − 90°| ≥ {:.0}° (square to the face the \
                  wrist passes within 7° of its singularity and θ4 runs into its limit); largest \
                  joint step {:.2}°; IK prunes {}; edge rule first called the edge {} from the \
-                 geometric edge; contact kept throughout: {} (min N {:.2} lbf); dropped: {}.",
+                 geometric edge; contact kept throughout: {} ({} of {} world steps without, \
+                 during the SUPCI reorientation on face 2; min N {:.2} lbf); dropped: {}.",
                 switch["switched"],
                 switch["final_face"],
                 switch["final_contact_error"].as_f64().unwrap_or(f64::NAN),
@@ -141,6 +142,8 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
                     .as_f64()
                     .map_or("never".to_string(), |d| format!("{d:.2} in")),
                 switch["contact_kept"],
+                switch["steps"][1],
+                switch["steps"][0],
                 switch["min_normal_force"].as_f64().unwrap_or(f64::NAN),
                 switch["dropped"],
             ),
@@ -217,8 +220,10 @@ fn face_switch_figures() -> Result<(serde_json::Value, Vec<Figure>), CliError> {
             caption: "Fig 6.17 remade (top view): the same wrist path seen from above.".into(),
         },
     ];
-    Ok((
-        serde_json::to_value(&r).map_err(|e| CliError::internal(e.to_string()))?,
-        figures,
-    ))
+    let mut v = serde_json::to_value(&r).map_err(|e| CliError::internal(e.to_string()))?;
+    // The wrist path is in the figures; results.json keeps its length.
+    if let Some(o) = v.as_object_mut() {
+        o.insert("wrist_path".into(), json!(r.wrist_path.len()));
+    }
+    Ok((v, figures))
 }

@@ -1,81 +1,57 @@
-//! Face switching on the cube (§6.3.2, Fig 6.16): fingertip 3 on the cube's vertical face 2
-//! (+x), resting on its table (held: 50 lb), rolls up to the top edge, its contact normal is
-//! turned −90° about the edge onto the top face 5, and it rolls on there; IK pruned so the
-//! wrist does not flip (§6.4.4). `cargo run --release -p testbed --example face_switch`.
+//! Face switching on the cube (§6.3.2, Figs 6.16–6.17): fingertip 3 on the cube's vertical face
+//! 2 (+x), the cube resting on its table (held: 50 lb), a bracket motion there, the roll up to
+//! the top edge, the contact normal turned −90° about the edge onto the top face 5, the roll
+//! on, and the same bracket motion on face 5; IK pruned so the wrist does not flip (§6.4.4).
+//! `cargo run --release -p testbed --example face_switch [to-face [start-below]]` runs
+//! `examples/section-6.3.2-face-switch.toml`; `3` or `1`: across a vertical edge instead.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use testbed::cube::{ik_pruned, reconfigure_to, CubeContact, CubeHand, IkPruning};
-use testbed::{Bench, Loop, ProcedureOptions, Sim};
+use testbed::face_switch::{face_switch, face_switch_record, from_experiment};
+use testbed::Sim;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut bench = Bench::cube();
-    bench.object.mass = 50.0;
-    let opts = ProcedureOptions {
-        steer_passes: 400,
-        steer_critical_distance: Some(0.02),
-        ..ProcedureOptions::default()
-    };
-    let mut sim = Sim::new(&bench, opts)?;
-    // Finger 3 to face 2, 0.6 in below the top edge, 0.1 in into it (station frame).
-    let a = bench.object.size;
-    let top = bench.object.position[2] + a;
-    let st = sim.arms.arm(2)?.station();
-    let to = st
-        * Isometry3::from_parts(
-            Translation3::new(33.0 - a + 0.1, 0.0, top - 0.6),
-            UnitQuaternion::identity(),
-        );
-    // Move there by a straight path through pruned IK.
-    let from = sim.arms.arm(2)?.believed_fingertip();
-    let n = 80;
-    let mut q = sim.arms.arm(2)?.joints();
-    let mut path = vec![q];
-    for k in 1..=n {
-        let s = k as f64 / n as f64;
-        let p = from.translation.vector.lerp(&to.translation.vector, s);
-        let r = from.rotation.slerp(&to.rotation, s);
-        let g = Isometry3::from_parts(Translation3::from(p), r);
-        let loose = IkPruning {
-            max_wrist_step: 1.0,
-            max_step: 1.0,
-            ..IkPruning::default()
-        };
-        q = ik_pruned(sim.arms.arm(2)?, 2, &g, &q, &loose)?.0;
-        path.push(q);
+    let (mut sim, mut spec) = from_experiment(include_str!(
+        "../../../examples/section-6.3.2-face-switch.toml"
+    ))?;
+    if let Some(to) = std::env::args().nth(1) {
+        spec.to = to.parse()?;
     }
-    let mut paths: Vec<Option<Vec<[f64; 6]>>> = vec![None; 4];
-    paths[2] = Some(path);
-    sim.execute("approach face 2", &paths)?;
-    let hand = CubeHand::from_grasp(&sim)?;
-    let cur = hand.contact(&sim, 2, &[0.0; 5])?;
+    if let Some(b) = std::env::args().nth(2) {
+        spec.start_below = b.parse()?;
+    }
+    let t0 = std::time::Instant::now();
+    let r = face_switch(&mut sim, &spec)?;
+    for ev in sim.log.events.iter().filter(|e| e.starts_with("cube")) {
+        println!("  {ev}");
+    }
+    phases(&sim, spec.finger.saturating_sub(1));
+    let rec = face_switch_record(&r);
+    println!("{}", rec.stop);
+    for n in &rec.notes {
+        println!("  {n}");
+    }
     println!(
-        "start: face {} state {:.3?}, contact active {}",
-        cur.face,
-        cur.state,
-        sim.world.contacts()[2].active
-    );
-    // Target on the top face, 1 in in from the edge with face 2, same lateral place.
-    let target = CubeContact {
-        face: 5,
-        state: [
-            cur.state[0],
-            cur.state[1],
-            -a + 1.0,
-            cur.state[3],
-            cur.state[4],
-        ],
-    };
-    let r = match reconfigure_to(&mut sim, &hand, 2, cur, target, Loop::Closed) {
-        Ok(r) => r,
-        Err(e) => {
-            println!("face switch failed: {e}");
-            return Ok(());
-        }
-    };
-    let c = sim.world.contacts()[2];
-    println!(
-        "switched {:?}, edge rule {:?}, IK prunes {}, steering error {:.2e}, contact active {} N = {:.2} lbf, normal {:.3?}, dropped {}",
-        r.switched, r.edge_call, r.pruned, r.error, c.active, c.normal_force, c.normal.as_slice(), sim.world.dropped()
+        "  wrist path: {} points; wall {:.1} s",
+        r.wrist_path.len(),
+        t0.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// Per phase of the run: world steps, steps without contact, smallest normal force (finger i).
+fn phases(sim: &Sim, i: usize) {
+    let mut rows: Vec<(String, usize, usize, f64)> = Vec::new();
+    for s in &sim.log.steps {
+        let c = s.contacts[i];
+        match rows.last_mut() {
+            Some(r) if r.0 == s.phase => {
+                r.1 += 1;
+                r.2 += usize::from(!c.active);
+                r.3 = r.3.min(c.normal_force);
+            }
+            _ => rows.push((s.phase.clone(), 1, usize::from(!c.active), c.normal_force)),
+        }
+    }
+    for (p, n, off, minn) in rows {
+        println!("    phase {p}: {n} steps, {off} inactive, min N {minn:.3}");
+    }
 }

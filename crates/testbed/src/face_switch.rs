@@ -75,6 +75,9 @@ pub struct FaceSwitchReport {
     pub edge_called_at: Option<f64>,
     /// IK solutions pruned (§6.4.4) over the whole run.
     pub ik_prunes: usize,
+    /// Commands of the motions (brackets and switch) before and after the 500-count reduction
+    /// (§6.4.3).
+    pub commands: (usize, usize),
     /// Largest change of any joint between commanded path points, degrees.
     pub max_joint_step_deg: f64,
     /// Largest FK distance of the fingertip under linear joint interpolation from the
@@ -191,6 +194,7 @@ pub fn face_switch(sim: &mut Sim, spec: &FaceSwitchSpec) -> Result<FaceSwitchRep
         edge_call: None,
         edge_called_at: None,
         ik_prunes: 0,
+        commands: (0, 0),
         max_joint_step_deg: 0.0,
         interp_deviation: 0.0,
         refined: 0,
@@ -263,6 +267,8 @@ fn run_motions(
     let a = hand.net.half();
     let add = |rep: &mut FaceSwitchReport, r: &crate::cube::CubeReconfig| {
         rep.ik_prunes += r.pruned;
+        rep.commands.0 += r.commands.0;
+        rep.commands.1 += r.commands.1;
         rep.max_joint_step_deg = rep.max_joint_step_deg.max(r.max_step.to_degrees());
         rep.interp_deviation = rep.interp_deviation.max(r.interp_deviation);
         rep.refined += r.refined;
@@ -340,6 +346,7 @@ pub fn face_switch_record(r: &FaceSwitchReport) -> ProcedureRecord {
         (None, true) => "switched".into(),
         (None, false) => "not switched".into(),
     };
+    (rec.commands_before, rec.commands_after) = r.commands;
     let yn = |b: bool| if b { "yes" } else { "no" };
     rec.notes = vec![
         format!("switched: {}", yn(r.switched)),

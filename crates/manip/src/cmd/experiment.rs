@@ -1,4 +1,4 @@
-//! `manip experiment FILE [--json] [--log FILE.json]`: run one test-bed experiment (a TOML file:
+//! `manip experiment FILE [--json] [--notes] [--log FILE.json]`: run one test-bed experiment (a TOML file:
 //! bench overrides, procedure settings, procedures; see `testbed::experiment`) and print its
 //! metrics. A progress bar (one tick per procedure) shows on stderr when it is a terminal.
 
@@ -15,6 +15,10 @@ pub struct Args {
     /// Print one JSON document: {"name", "metrics": {...}, "error", "procedures": [...], "events"}.
     #[arg(long)]
     pub json: bool,
+    /// Also print each procedure's notes (per-step and per-finger details: what the JSON's
+    /// "procedures" hold).
+    #[arg(long)]
+    pub notes: bool,
     /// Also write the whole run log (every step) as JSON to this file.
     #[arg(long, value_name = "FILE.json")]
     pub log: Option<PathBuf>,
@@ -52,7 +56,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     if let Some(path) = &args.log {
         let s = log.to_json().map_err(CliError::internal)?;
-        std::fs::write(path, s)
+        crate::figure::write_atomic(path, &s)
             .map_err(|e| CliError::input(format!("cannot write '{}': {e}", path.display())))?;
     }
     let events: Vec<&String> = log
@@ -74,6 +78,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     println!("experiment {}", outcome.name);
     for p in &log.procedures {
         println!("  {}: {}", p.name, p.stop);
+        if args.notes {
+            for n in &p.notes {
+                println!("      {n}");
+            }
+        }
     }
     println!(
         "  achieved rotation   {:.2}° (commanded {:.2}°)",

@@ -20,7 +20,7 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::arms::Arm;
 use crate::bench::{Bench, ObjectKind};
-use crate::edge::{clipped_sensor_forces, EdgeCall, EdgeRule};
+use crate::edge::{clipped_sensor_forces, plane_patch, CentroidRule, EdgeCall};
 use crate::error::{Result, TestbedError};
 use crate::log::ProcedureRecord;
 use crate::procedures::{fit_psi, flow_states, rk4, thinned_poses, Loop, Paths, Sim};
@@ -208,7 +208,7 @@ pub struct CubeHand {
     /// IK pruning.
     pub prune: IkPruning,
     /// Edge rule (closed loop).
-    pub rule: EdgeRule,
+    pub rule: CentroidRule,
     /// Recentre goal: fingers 1, 2 (one opposing pair) go this much above their grasp point on
     /// the face, fingers 3, 4 (the other pair) this much below, in. Opposing contacts stay at one
     /// height, so their normal forces stay collinear; the neighbouring arms get apart.
@@ -263,7 +263,7 @@ impl CubeHand {
             r_f,
             fingers,
             prune: IkPruning::default(),
-            rule: EdgeRule::default(),
+            rule: CentroidRule::default(),
             stagger: 0.0,
         })
     }
@@ -867,7 +867,7 @@ fn reconfigure_via(
             return Ok(out);
         }
         if lp == Loop::Closed {
-            out.edge_call = Some(edge_call_any_side(&hand.rule, &edge_reading(sim, hand, i)?));
+            out.edge_call = Some(edge_call(sim, hand, i, face)?);
         }
         // Leg 2: turn about the edge (the contact normal rotated onto the new face).
         let g = sim.arms.arm(i)?.believed_fingertip();
@@ -951,44 +951,39 @@ pub fn bracket_on_face(
     Ok((out, dirs))
 }
 
-/// Noise-free readings (V) of finger `i`'s sensors now, the patch clipped to the face it
-/// presses on (`edge::clipped_sensor_forces`).
-fn edge_reading(sim: &Sim, hand: &CubeHand, i: usize) -> Result<[f64; 6]> {
+/// The edge rule on finger `i` now (decision 0760): the noise-free readings (V) of its
+/// sensors, the patch clipped to the face it presses on (`edge::clipped_sensor_forces`),
+/// against the full patch the plan expects on the unbounded plane of `face` (believed fingertip
+/// and cube, `edge::plane_patch`): an edge on any side when the force centroid has moved away
+/// from that side by more than the rule's shift ([`CentroidRule`]). A reference centred on the
+/// grid instead calls edges in the middle of a face once rolling has moved the contact
+/// ≈0.1 in off the grid's centre (decision 0760's measurements).
+fn edge_call(sim: &Sim, hand: &CubeHand, i: usize, face: usize) -> Result<EdgeCall> {
     let cnt = sim.world.contacts()[i];
-    let tip = sim.arms.arm(i)?.fingertip();
     let model = sim.sensors.model();
     let forces = clipped_sensor_forces(
         model,
         &cnt,
-        &tip,
+        &sim.arms.arm(i)?.fingertip(),
         &sim.world.object_pose(),
         hand.net.half(),
         hand.r_f,
     );
-    Ok(std::array::from_fn(|k| model.volts(forces[k], 0.0)))
-}
-
-/// The edge rule on any side of the sensor grid: the stated rule (top sensors 1, 2, 6) and the
-/// same rule for the bottom (3, 4, 5) and the two side columns (2, 3) and (5, 6), whose nominal
-/// share is 1/3 instead of 1/2 (a vertical edge unloads a side column).
-pub fn edge_call_any_side(rule: &EdgeRule, r: &[f64; 6]) -> EdgeCall {
-    let total: f64 = r.iter().sum();
-    if total.is_nan() || total < rule.min_total {
-        return EdgeCall::NoContact;
-    }
-    let sides: [(&[usize], f64); 4] = [
-        (&[0, 1, 5], 1.0),
-        (&[2, 3, 4], 1.0),
-        (&[1, 2], 2.0 / 3.0),
-        (&[4, 5], 2.0 / 3.0),
-    ];
-    for (set, scale) in sides {
-        let s: f64 = set.iter().map(|&k| r[k]).sum();
-        if s / total < rule.top_fraction * scale {
-            return EdgeCall::Edge;
-        }
-    }
-    EdgeCall::Face
+    let r: [f64; 6] = std::array::from_fn(|k| model.volts(forces[k], 0.0));
+    let expected = plane_patch(
+        model,
+        &sim.arms.arm(i)?.believed_fingertip(),
+        &sim.object_believed,
+        face,
+        hand.net.half(),
+        hand.r_f,
+        1.0,
+    );
+    Ok(match hand.rule.unloaded(&r, Some(&expected)) {
+        None => EdgeCall::NoContact,
+        Some(sides) if sides.iter().any(|&s| s) => EdgeCall::Edge,
+        Some(_) => EdgeCall::Face,
+    })
 }
 
 /// One rolling leg on `face` from `from` to `to`: SUPCI plan, RK4 samples, pruned IK, execute;
@@ -1029,7 +1024,7 @@ fn roll(
         .map_err(|e| perr("cube roll", e))?;
     let path = states_path(sim, hand, i, face, &states, out)?;
     let phase = format!("cube reconfigure finger {}", i + 1);
-    let c = execute_watched(sim, hand, i, &phase, path, watch, out)?;
+    let c = execute_watched(sim, hand, i, &phase, path, watch.map(|t| (face, t)), out)?;
     out.commands.0 += c.0;
     out.commands.1 += c.1;
     out.error = out.error.max(report.error);
@@ -1061,19 +1056,19 @@ fn states_path(
     path_through(sim, hand, i, &poses, out)
 }
 
-/// Execute arm `i`'s joint path; `watch = Some(f)`: point by point, the edge rule run on each
-/// reading, the first call (persisting `rule.persist` readings) recording the true contact's
-/// distance from the edge with face `f` in `out.edge_called_at`.
+/// Execute arm `i`'s joint path; `watch = Some((on, f))`: point by point, the edge rule run on
+/// each reading against face `on`, the first call (persisting `rule.persist` readings)
+/// recording the true contact's distance from the edge with face `f` in `out.edge_called_at`.
 fn execute_watched(
     sim: &mut Sim,
     hand: &CubeHand,
     i: usize,
     phase: &str,
     path: Vec<[f64; 6]>,
-    watch: Option<usize>,
+    watch: Option<(usize, usize)>,
     out: &mut CubeReconfig,
 ) -> Result<(usize, usize)> {
-    let Some(to_face) = watch else {
+    let Some((on_face, to_face)) = watch else {
         let mut paths: Paths = vec![None; sim.arms.len()];
         paths[i] = Some(path);
         return sim.execute(phase, &paths);
@@ -1090,7 +1085,7 @@ fn execute_watched(
         if sim.world.dropped() {
             break;
         }
-        let call = edge_call_any_side(&hand.rule, &edge_reading(sim, hand, i)?);
+        let call = edge_call(sim, hand, i, on_face)?;
         run = if call == EdgeCall::Edge { run + 1 } else { 0 };
         if run >= hand.rule.persist.max(1) && out.edge_called_at.is_none() {
             let p = sim.world.object_pose().inverse() * Point3::from(sim.world.contacts()[i].point);

@@ -864,7 +864,7 @@ pub fn approach_traces(
 /// unbounded plane of face `face` (the plan's sphere-on-plane contact: the chart point where
 /// the inward normal meets the fingertip, the patch of the sphere's depth below the plane),
 /// normal force `n`; zeros when the fingertip does not reach the plane or `face` is not 1..=6.
-fn plane_patch(
+pub fn plane_patch(
     model: &SensorModel,
     tip: &Isometry3<f64>,
     object: &Isometry3<f64>,

@@ -872,12 +872,14 @@ fn reconfigure_via(
         // Leg 2: turn about the edge (the contact normal rotated onto the new face).
         let g = sim.arms.arm(i)?.believed_fingertip();
         let poses = turn_poses(sim, hand, cur.face, to, &g)?;
-        let path = path_through(sim, hand, i, &poses, &mut out)?;
-        let mut paths: Paths = vec![None; sim.arms.len()];
-        paths[i] = Some(path);
-        let (b, af) = sim.execute(&format!("face switch finger {}", i + 1), &paths)?;
-        out.commands.0 += b;
-        out.commands.1 += af;
+        execute_poses(
+            sim,
+            hand,
+            i,
+            &format!("face switch finger {}", i + 1),
+            &poses,
+            &mut out,
+        )?;
         out.switched = Some((cur.face, to));
         face = to;
         let g = sim.arms.arm(i)?.believed_fingertip();
@@ -892,12 +894,14 @@ fn reconfigure_via(
         Leg::Point(p, _) => {
             let g = sim.arms.arm(i)?.believed_fingertip();
             let poses = straight_roll(sim, hand, i, face, &g, p)?;
-            let path = path_through(sim, hand, i, &poses, &mut out)?;
-            let mut paths: Paths = vec![None; sim.arms.len()];
-            paths[i] = Some(path);
-            let (b, af) = sim.execute(&format!("cube roll finger {}", i + 1), &paths)?;
-            out.commands.0 += b;
-            out.commands.1 += af;
+            execute_poses(
+                sim,
+                hand,
+                i,
+                &format!("cube roll finger {}", i + 1),
+                &poses,
+                &mut out,
+            )?;
         }
     }
     Ok(out)
@@ -949,6 +953,25 @@ pub fn bracket_on_face(
         &paths,
     )?;
     Ok((out, dirs))
+}
+
+/// Finger `i` through fingertip `poses` (pruned IK, [`path_through`]), executed alone; the
+/// commands are added to `out`.
+fn execute_poses(
+    sim: &mut Sim,
+    hand: &CubeHand,
+    i: usize,
+    phase: &str,
+    poses: &[Isometry3<f64>],
+    out: &mut CubeReconfig,
+) -> Result<()> {
+    let path = path_through(sim, hand, i, poses, out)?;
+    let mut paths: Paths = vec![None; sim.arms.len()];
+    paths[i] = Some(path);
+    let (b, af) = sim.execute(phase, &paths)?;
+    out.commands.0 += b;
+    out.commands.1 += af;
+    Ok(())
 }
 
 /// The edge rule on finger `i` now (decision 0760): the noise-free readings (V) of its

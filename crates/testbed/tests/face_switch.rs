@@ -31,7 +31,10 @@ fn face_switch_completes_onto_the_top_face() {
     // The edge rule against the plan's patch (decision 0760) calls the edge at it, not in the
     // middle of the face (the grid-centred rule called it 0.95 in early here).
     let at = r.edge_called_at.expect("edge called");
-    assert!((-0.05..0.2).contains(&at), "edge called {at} in from the edge");
+    assert!(
+        (-0.05..0.2).contains(&at),
+        "edge called {at} in from the edge"
+    );
     // g1, g2 on face 2: +y, +z (palm); on face 5 +y and −x up to the spin ψ (§6.3.2).
     let d = &r.flow_directions;
     assert_eq!(d.len(), 4);

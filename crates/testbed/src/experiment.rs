@@ -204,6 +204,9 @@ impl Experiment {
             ));
         }
         e.bench()?;
+        e.options
+            .validate()
+            .map_err(|err| TestbedError::Experiment(err.to_string()))?;
         Ok(e)
     }
 

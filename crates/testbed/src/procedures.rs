@@ -164,6 +164,50 @@ impl Default for AdjustSettings {
     }
 }
 
+impl ProcedureOptions {
+    /// Refuse settings no run can use, naming the field and what it expects (a negative grasp
+    /// force, a reversal gain outside [0, 1], a non-positive time step, …).
+    pub fn validate(&self) -> Result<()> {
+        let a = &self.adjust;
+        let checks: [(&str, f64, bool, &str); 5] = [
+            ("dt", self.dt, self.dt > 0.0, "a time step > 0 s"),
+            (
+                "path_step",
+                self.path_step,
+                self.path_step > 0.0,
+                "a spacing > 0 in",
+            ),
+            (
+                "adjust.reversal_gain",
+                a.reversal_gain,
+                (0.0..=1.0).contains(&a.reversal_gain),
+                "a factor in [0, 1] (1: the dissertation's loop)",
+            ),
+            (
+                "adjust.slip_max_step",
+                a.slip_max_step,
+                a.slip_max_step >= 0.0,
+                "a step ≥ 0 in",
+            ),
+            (
+                "adjust.grasp_force",
+                a.grasp_force,
+                a.grasp_force >= 0.0,
+                "a force ≥ 0 lbf (0: no target)",
+            ),
+        ];
+        for (name, v, ok, expected) in checks {
+            if !(v.is_finite() && ok) {
+                return Err(perr(
+                    "options",
+                    format!("{name} = {v}: expected {expected}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for ProcedureOptions {
     fn default() -> Self {
         Self {
@@ -272,13 +316,7 @@ impl Sim {
             f.tip = [23.0, -5.5, 9.4];
             f.tip_rotation = [0.0; 3];
         }
-        let force = options.adjust.grasp_force;
-        if !(force.is_finite() && force >= 0.0) {
-            return Err(perr(
-                "options",
-                format!("adjust.grasp_force = {force}: expected a force ≥ 0 lbf (0: no target)"),
-            ));
-        }
+        options.validate()?;
         let arms = Arms::new(&start)?;
         let world = World::new(bench)?;
         let sensors = Sensors::for_bench(bench)?;

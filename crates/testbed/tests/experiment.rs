@@ -62,3 +62,23 @@ fn bad_experiments_are_refused_with_the_reason() {
     .unwrap_err();
     assert!(e.to_string().contains("object.mass"), "{e}");
 }
+
+#[test]
+fn options_out_of_range_are_refused_when_the_file_is_read() {
+    let base = "name = \"x\"\n[[procedure]]\nkind = \"acquire\"\n";
+    for (table, key, value) in [
+        ("options.adjust", "grasp_force", "-1.0"),
+        ("options.adjust", "reversal_gain", "1.5"),
+        ("options.adjust", "slip_max_step", "-0.1"),
+        ("options", "dt", "0.0"),
+        ("options", "path_step", "nan"),
+    ] {
+        let text = format!("{base}[{table}]\n{key} = {value}\n");
+        let e = testbed::Experiment::from_toml_str(&text)
+            .err()
+            .unwrap_or_else(|| panic!("{key} = {value} accepted"))
+            .to_string();
+        assert!(e.contains(key) && e.contains("expected"), "{e}");
+    }
+    assert!(testbed::Experiment::from_toml_str(base).is_ok());
+}

@@ -28,6 +28,13 @@ fn face_switch_completes_onto_the_top_face() {
     assert!(r.interp_deviation < 0.01, "{}", r.interp_deviation);
     assert!(r.turn_margin_deg.unwrap() >= 25.0);
     assert!(r.final_contact_error.unwrap() < 0.05);
+    // The contact holds at every world step (critical distance 0.005 in the file).
+    assert!(
+        r.contact_kept && r.min_normal_force > 0.0,
+        "{:?} {}",
+        r.steps,
+        r.min_normal_force
+    );
     // The edge rule against the plan's patch (decision 0760) calls the edge at it, not in the
     // middle of the face (the grid-centred rule called it 0.95 in early here).
     let at = r.edge_called_at.expect("edge called");

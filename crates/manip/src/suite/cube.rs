@@ -335,8 +335,8 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
                  before the edge so the turn keeps ||θ5| − 90°| ≥ {:.0}° (square to the face the \
                  wrist passes within 7° of its singularity and θ4 runs into its limit); largest \
                  joint step {:.2}°; IK prunes {}; edge rule first called the edge {} from the \
-                 geometric edge; contact kept throughout: {} ({} of {} world steps without, \
-                 during the SUPCI reorientation on face 2; min N {:.2} lbf); dropped: {}.",
+                 geometric edge; contact kept throughout: {} ({} of {} world steps without contact; least N \
+                 {:.3} lbf); dropped: {}.",
                 switch["switched"],
                 switch["final_face"],
                 switch["final_contact_error"].as_f64().unwrap_or(f64::NAN),

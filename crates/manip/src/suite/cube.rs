@@ -331,7 +331,7 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
             format!(
                 "Face switching (§6.3.2, §6.4.4; decision 0750): finger 3 from face 2 over the top \
                  edge onto face 5, a [g1, g2] bracket motion before and after. Switched: {}; final \
-                 face {}; contact {:.3} in from its goal; fingertip turned {:?}° (yaw, pitch) \
+                 face {}; contact {:.3} in from its goal; fingertip turned {} (yaw, pitch) \
                  before the edge so the turn keeps ||θ5| − 90°| ≥ {:.0}° (square to the face the \
                  wrist passes within 7° of its singularity and θ4 runs into its limit); largest \
                  joint step {:.2}°; IK prunes {}; edge rule first called the edge {} from the \
@@ -340,7 +340,14 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
                 switch["switched"],
                 switch["final_face"],
                 switch["final_contact_error"].as_f64().unwrap_or(f64::NAN),
-                switch["pre_turn_deg"],
+                switch["pre_turn_deg"]
+                    .as_array()
+                    .map(|t| t
+                        .iter()
+                        .map(|d| format!("{:.0}°", d.as_f64().unwrap_or(f64::NAN)))
+                        .collect::<Vec<_>>()
+                        .join(", "))
+                    .unwrap_or_else(|| "not at all".into()),
                 switch["turn_margin_deg"].as_f64().unwrap_or(f64::NAN),
                 switch["max_joint_step_deg"].as_f64().unwrap_or(f64::NAN),
                 switch["ik_prunes"],

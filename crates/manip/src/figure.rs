@@ -100,7 +100,8 @@ fn color(i: usize) -> RGBColor {
 /// A closed interval of plot units, (low, high).
 type Span = (f64, f64);
 
-/// The data range of all series, padded by 5 % (and widened to square cells if asked).
+/// The data range of all series, padded by 5 % (a single value by half its size, at least
+/// ±0.5), and widened to square cells if asked.
 fn bounds(plot: &Plot, (w, h): (u32, u32)) -> Result<(Span, Span), CliError> {
     let mut it = plot.series.iter().flat_map(|s| s.points.iter().copied());
     let first = it
@@ -120,7 +121,12 @@ fn bounds(plot: &Plot, (w, h): (u32, u32)) -> Result<(Span, Span), CliError> {
         y1 = y1.max(y);
     }
     let pad = |a: f64, b: f64| {
-        let w = (b - a).abs().max(1e-9 * (1.0 + a.abs()));
+        let w = (b - a).abs();
+        if w <= 1e-9 * (1.0 + a.abs()) {
+            // One value: a readable span around it (ticks at 1e-10 steps all read the same).
+            let h = 0.5 * a.abs().max(1.0);
+            return (a - h, b + h);
+        }
         (a - 0.05 * w, b + 0.05 * w)
     };
     let (mut x0, mut x1) = pad(x0, x1);
@@ -229,11 +235,72 @@ fn draw_plot<DB: DrawingBackend>(
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(legend_corner(plot, ((x0, x1), (y0, y1))))
             .draw()
             .map_err(|e| err(&e))?;
     }
     Ok(())
+}
+
+/// The corner of the plot area where the legend covers the fewest data points: each corner's
+/// box is 45 % of the width and 30 % of the height (about the legend's size with a few
+/// entries); ties go to upper left, then upper right, lower left, lower right.
+fn legend_corner(
+    plot: &Plot,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+) -> SeriesLabelPosition {
+    let (w, h) = (x1 - x0, y1 - y0);
+    let corners = [
+        (
+            SeriesLabelPosition::UpperLeft,
+            (x0, x0 + 0.45 * w),
+            (y1 - 0.3 * h, y1),
+        ),
+        (
+            SeriesLabelPosition::UpperRight,
+            (x1 - 0.45 * w, x1),
+            (y1 - 0.3 * h, y1),
+        ),
+        (
+            SeriesLabelPosition::LowerLeft,
+            (x0, x0 + 0.45 * w),
+            (y0, y0 + 0.3 * h),
+        ),
+        (
+            SeriesLabelPosition::LowerRight,
+            (x1 - 0.45 * w, x1),
+            (y0, y0 + 0.3 * h),
+        ),
+    ];
+    // Data points, and along lines 8 points per segment (a line crossing a corner counts).
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    for s in &plot.series {
+        pts.extend(s.points.iter().copied());
+        if s.kind != Kind::Points {
+            for w in s.points.windows(2) {
+                pts.extend((1..8).map(|k| {
+                    let t = k as f64 / 8.0;
+                    (
+                        w[0].0 + t * (w[1].0 - w[0].0),
+                        w[0].1 + t * (w[1].1 - w[0].1),
+                    )
+                }));
+            }
+        }
+    }
+    let covered = |(bx, by): ((f64, f64), (f64, f64))| {
+        pts.iter()
+            .filter(|(x, y)| bx.0 <= *x && *x <= bx.1 && by.0 <= *y && *y <= by.1)
+            .count()
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperLeft);
+    for (pos, bx, by) in corners {
+        let n = covered((bx, by));
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
 }
 
 /// A heat map: `z[j][i]` is the value of the cell at column i (x, left to right) and row j

@@ -549,8 +549,40 @@ fn tick_labels_drop_trailing_zeros_and_never_print_minus_zero() {
         equal_aspect: false,
     })
     .unwrap();
+    let labels = text_labels(&svg);
+    assert!(labels.iter().any(|l| l == "0"), "{labels:?}");
     assert!(
-        !svg.contains(">-0<") && !svg.contains(">-0.0<"),
-        "a -0 tick label"
+        !labels.iter().any(|l| l == "-0" || l == "-0.0"),
+        "a -0 tick label: {labels:?}"
     );
+}
+
+/// The text of every `<text>` element of an SVG, trimmed.
+fn text_labels(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim().to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn a_single_value_axis_gets_readable_distinct_ticks() {
+    let svg = render(&Plot {
+        title: "one trial".into(),
+        x_label: "trial".into(),
+        y_label: "y".into(),
+        series: vec![Series::points("p", vec![(1.0, 0.2), (1.0, 0.4)], 0)],
+        equal_aspect: false,
+    })
+    .unwrap();
+    // The x ticks around 1 must differ from one another (they used to all read "1").
+    let labels = text_labels(&svg);
+    let ticks: Vec<&str> = ["0.6", "0.8", "1.2", "1.4"]
+        .into_iter()
+        .filter(|t| labels.iter().any(|l| l == t))
+        .collect();
+    assert!(ticks.len() >= 2, "ticks around 1: {labels:?}");
 }

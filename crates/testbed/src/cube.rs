@@ -1142,44 +1142,25 @@ pub fn reconfigurable_cube(
         .push(format!("goal: {goal:?}, stagger {stagger} in"));
     let closed = lp == Loop::Closed;
     sim.rotate_in_steps(rec, axis, (target, step), ContactModel::Pcwf, closed, |sim, rec, done| {
-        for i in 0..sim.arms.len() {
-            match reconfigure_cube_finger(sim, &hand, i, goal, lp) {
-                Ok(c) => {
-                    rec.commands_before += c.commands.0;
-                    rec.commands_after += c.commands.1;
-                    let (_, _, yaw) = sim.world.object_pose().rotation.euler_angles();
-                    let n_i = sim.world.contacts()[i].normal_force;
-                    rec.notes.push(format!(
-                        "{:.1}°: finger {} (cube turned {:.1}°, N = {n_i:.2} lbf) error {:.2e}{}, {} IK solutions pruned, overshoot {:.3} in{}",
-                        done.to_degrees(),
-                        i + 1,
-                        yaw.to_degrees(),
-                        c.error,
-                        c.switched
-                            .map(|(a, b)| format!(", switched face {a} → {b}"))
-                            .unwrap_or_default(),
-                        c.pruned,
-                        c.overshoot,
-                        c.edge_call
-                            .map(|e| format!(", edge rule: {e:?}"))
-                            .unwrap_or_default()
-                    ));
-                }
-                Err(e) => {
-                    return Ok(Some(format!(
-                        "reconfiguration of finger {} failed at {:.1}°: {e}",
-                        i + 1,
-                        done.to_degrees()
-                    )));
-                }
-            }
-            if sim.world.dropped() {
-                return Ok(Some(format!(
-                    "dropped during reconfiguration after {:.1}°",
-                    done.to_degrees()
-                )));
-            }
-        }
-        Ok(None)
+        sim.reconfigure_each(rec, done, |sim, i| {
+            let c = reconfigure_cube_finger(sim, &hand, i, goal, lp)?;
+            let (_, _, yaw) = sim.world.object_pose().rotation.euler_angles();
+            let n_i = sim.world.contacts()[i].normal_force;
+            let note = format!(
+                "finger {} (cube turned {:.1}°, N = {n_i:.2} lbf) error {:.2e}{}, {} IK solutions pruned, overshoot {:.3} in{}",
+                i + 1,
+                yaw.to_degrees(),
+                c.error,
+                c.switched
+                    .map(|(a, b)| format!(", switched face {a} → {b}"))
+                    .unwrap_or_default(),
+                c.pruned,
+                c.overshoot,
+                c.edge_call
+                    .map(|e| format!(", edge rule: {e:?}"))
+                    .unwrap_or_default()
+            );
+            Ok((c.commands, note))
+        })
     })
 }

@@ -1275,36 +1275,54 @@ impl Sim {
             model,
             closed,
             |sim, rec, done| {
-                for i in 0..sim.arms.len() {
-                    match sim.reconfigure_finger(i, lp) {
-                        Ok((b, a, err, st)) => {
-                            rec.commands_before += b;
-                            rec.commands_after += a;
-                            rec.notes.push(format!(
-                                "{:.1}°: finger {} steering {st}, error {err:.2e}",
-                                done.to_degrees(),
-                                i + 1
-                            ));
-                        }
-                        Err(e) => {
-                            return Ok(Some(format!(
-                                "reconfiguration of finger {} failed at {:.1}°: {e}",
-                                i + 1,
-                                done.to_degrees()
-                            )));
-                        }
-                    }
-                    if sim.world.dropped() {
-                        return Ok(Some(format!(
-                            "dropped during reconfiguration after {:.1}°",
-                            done.to_degrees()
-                        )));
-                    }
+                let stop = sim.reconfigure_each(rec, done, |sim, i| {
+                    let (b, a, err, st) = sim.reconfigure_finger(i, lp)?;
+                    Ok((
+                        (b, a),
+                        format!("finger {} steering {st}, error {err:.2e}", i + 1),
+                    ))
+                })?;
+                if stop.is_none() {
+                    sim.record_return_errors(rec)?;
                 }
-                sim.record_return_errors(rec)?;
-                Ok(None)
+                Ok(stop)
             },
         )
+    }
+
+    /// Reconfigure every finger in turn with `one` (which returns its commands before and after
+    /// the count reduction and a note), for the step loops of ball and cube reconfiguration:
+    /// each finger's note goes into `rec` behind the rotation `done` (rad). Returns the stop
+    /// reason if a finger's reconfiguration fails or the object drops, else None.
+    pub(crate) fn reconfigure_each(
+        &mut self,
+        rec: &mut ProcedureRecord,
+        done: f64,
+        mut one: impl FnMut(&mut Sim, usize) -> Result<((usize, usize), String)>,
+    ) -> Result<Option<String>> {
+        for i in 0..self.arms.len() {
+            match one(self, i) {
+                Ok(((b, a), note)) => {
+                    rec.commands_before += b;
+                    rec.commands_after += a;
+                    rec.notes.push(format!("{:.1}°: {note}", done.to_degrees()));
+                }
+                Err(e) => {
+                    return Ok(Some(format!(
+                        "reconfiguration of finger {} failed at {:.1}°: {e}",
+                        i + 1,
+                        done.to_degrees()
+                    )));
+                }
+            }
+            if self.world.dropped() {
+                return Ok(Some(format!(
+                    "dropped during reconfiguration after {:.1}°",
+                    done.to_degrees()
+                )));
+            }
+        }
+        Ok(None)
     }
 
     /// After a reconfiguration: each finger's return error (true fingertip, station frame,

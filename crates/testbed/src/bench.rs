@@ -427,6 +427,13 @@ impl Default for Bench {
 }
 
 impl Bench {
+    /// The least normal force per finger that holds the object against gravity by friction
+    /// alone with all fingers pushing horizontally: W / (n μ), lbf (Coulomb, [MLS94] §5.2).
+    pub fn holding_force(&self) -> f64 {
+        let n = self.fingers.len().max(1) as f64;
+        self.object.weight() / (n * self.object.mu)
+    }
+
     /// The ball bench: four arms at g_PS1..4, fingertips at the acquisition start (28, 0, 8.5)
     /// (appendix C.8), the ball on its cradle.
     pub fn ball() -> Self {

@@ -621,11 +621,10 @@ impl Sim {
         self.execute(&format!("{phase} squeeze"), &paths)
     }
 
-    /// The least normal force per finger that holds the object against gravity by friction
-    /// alone with all fingers pushing horizontally: W / (n μ), lbf (Coulomb, [MLS94] §5.2).
+    /// The least normal force per finger that holds this bench's object by friction
+    /// ([`Bench::holding_force`]).
     pub fn holding_force(&self) -> f64 {
-        let n = self.arms.len().max(1) as f64;
-        self.bench.object.weight() / (n * self.bench.object.mu)
+        self.bench.holding_force()
     }
 
     /// Run the fuzzy adjustment (`fuzzy::slip::adjust_grasp`) on finger `i` alone (the others

@@ -155,12 +155,13 @@ pub fn cube(opts: &SuiteOptions) -> Result<Section, CliError> {
             series,
             equal_aspect: false,
         })?,
-        caption: "Rotation reached by Table 6.2's rotation rows (90° asked) against the \
-                  grasp-force target (decision 0770: after the damped fuzzy loop each finger \
-                  presses on by its fingertip's compliance depth for the target); dots: runs that \
-                  dropped the cube. The least force that holds the cube by friction is \
-                  W/(nμ) = 0.46 lbf per finger."
-            .into(),
+        caption: format!(
+            "Rotation reached by Table 6.2's rotation rows (90° asked) against the grasp-force \
+             target (decision 0770: after the damped fuzzy loop each finger presses on by its \
+             fingertip's compliance depth for the target); dots: runs that dropped the cube. The \
+             least force that holds the cube by friction is W/(nμ) = {:.2} lbf per finger.",
+            Bench::cube().holding_force()
+        ),
     }];
     let approaches = if opts.quick { 10 } else { 100 };
     let rule = EdgeRule::default();
